@@ -1,0 +1,90 @@
+"""Index layouts of the flat arrays the compiled core works on.
+
+The core takes plain float64 arrays so it can be compiled and cached; these integer
+constants name their slots. numba folds module-level integers into compile-time constants.
+"""
+
+# --- model parameter vector (``model``) -------------------------------------------------
+MASS_KG = 0
+HEAD_RADIUS_M = 1
+CLEARANCE_M = 2
+STIFFNESS_N_M15 = 3          # K of eq. 19, N/m^1.5
+CONTACT_LAW = 4              # one of the CONTACT_* codes
+RESTITUTION = 5
+IMPACT_VELOCITY_FLOOR_M_S = 6
+FRICTION_LAW = 7             # one of the FRICTION_* codes
+MU_STATIC = 8
+MU_DYNAMIC = 9
+V0_M_S = 10
+XI_S_M = 11
+GRAVITY_M_S2 = 12            # along -z of the pelvis frame
+INERTIA_KG_M2 = 13
+EFFECTIVE_RADIUS_M = 14      # R* = R_b R_c / (R_c - R_b) for the Hertz patch
+EFFECTIVE_MODULUS_PA = 15    # E* with 1/E* = sigma_b + sigma_c
+N_MODEL = 16
+
+CONTACT_HERTZ = 0
+CONTACT_LANKARANI_NIKRAVESH = 1
+CONTACT_HUNT_CROSSLEY = 2
+CONTACT_FLORES = 3
+
+FRICTION_NONE = 0
+FRICTION_COULOMB = 1
+FRICTION_STRIBECK = 2
+
+# --- forcing table channels (load in the cup frame, then head angular velocity) ---------
+FORCING_LOAD = 0             # 3 channels, N
+FORCING_OMEGA = 3            # 3 channels, rad/s
+N_FORCING = 6
+
+# --- integrator state vector (``state``) -------------------------------------------------
+STATE_T = 0
+STATE_Y = 1                  # 6 entries: position (m), velocity (m/s)
+STATE_H = 7                  # next trial step, s
+STATE_IMPACT_VELOCITY = 8    # delta-dot at the start of the current contact, m/s
+N_STATE = 9
+
+# --- integrator counters (``counters``, int64) --------------------------------------------
+COUNT_ACCEPTED = 0
+COUNT_REJECTED = 1
+COUNT_NEXT_SAMPLE = 2
+COUNT_STATUS = 3
+COUNT_MAX_STEPS = 4
+COUNT_CONTACT_ONSETS = 5
+N_COUNTERS = 6
+
+STATUS_RUNNING = 0
+STATUS_DONE = 1
+STATUS_STEP_UNDERFLOW = 2
+STATUS_NON_FINITE = 3
+STATUS_STEP_BUDGET = 4
+
+# --- solver settings (``settings``) ------------------------------------------------------
+SET_RTOL = 0
+SET_ATOL_POSITION = 1
+SET_ATOL_VELOCITY = 2
+SET_MAX_STEP_S = 3
+SET_MIN_STEP_S = 4
+N_SETTINGS = 5
+
+# --- evaluation record: what the model knows at one (t, y) ------------------------------
+EV_ACCELERATION = 0          # 3, m/s^2
+EV_NORMAL_FORCE = 3          # magnitude F_n >= 0, N
+EV_FRICTION = 4              # 3, friction force on the head, N
+EV_SLIDING_VELOCITY = 7      # 3, v_t at the contact point, m/s
+EV_NORMAL = 10               # 3, n = p/|p| (zero at the exact centre)
+EV_LOAD = 13                 # 3, applied load in the cup frame, N (forcing channels 0-2)
+EV_OMEGA = 16                # 3, head angular velocity, rad/s (forcing channels 3-5)
+EV_PENETRATION = 19          # delta = |p| - c, m (negative: free flight)
+EV_PENETRATION_RATE = 20     # d delta / dt = v . n, m/s
+N_EV = 21
+
+# --- output sample row ---------------------------------------------------------------------
+OUT_POSITION = 0
+OUT_VELOCITY = 3
+OUT_EV = 6                   # the N_EV evaluation record follows
+OUT_MOMENT = OUT_EV + N_EV   # 3, moment the femur supplies, N m
+OUT_CONTACT_RADIUS = OUT_MOMENT + 3
+OUT_CONTACT_PRESSURE = OUT_CONTACT_RADIUS + 1
+OUT_IMPACT_VELOCITY = OUT_CONTACT_PRESSURE + 1
+N_OUT = OUT_IMPACT_VELOCITY + 1

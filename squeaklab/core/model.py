@@ -1,0 +1,133 @@
+"""Forces on the femoral head inside the cup: pure compiled functions on arrays.
+
+Equation numbers refer to Askari et al. (the seed paper); DESIGN.md section 2 says where
+we depart from it. Everything is in SI units in the pelvis (cup) frame.
+"""
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from . import layout as L
+from .forcing import eval_forcing, eval_forcing_rate
+
+
+@njit(cache=True)
+def friction_coefficient(speed_m_s, model):
+    """mu(|v_t|) >= 0 for the friction law in ``model`` (eq. 22 for Stribeck).
+
+    Both Coulomb and Stribeck rise parabolically from 0 to their peak over
+    ``|v| < v0`` so that the force is continuous through zero sliding speed.
+    """
+    law = model[L.FRICTION_LAW]
+    if law == L.FRICTION_NONE:
+        return 0.0
+    v0 = model[L.V0_M_S]
+    peak = model[L.MU_STATIC] if law == L.FRICTION_STRIBECK else model[L.MU_DYNAMIC]
+    if speed_m_s < v0:
+        u = speed_m_s - v0
+        return peak - peak * u * u / (v0 * v0)
+    if law == L.FRICTION_COULOMB:
+        return peak
+    mu_d = model[L.MU_DYNAMIC]
+    return mu_d + (peak - mu_d) * math.exp(-model[L.XI_S_M] * (speed_m_s - v0))
+
+
+@njit(cache=True)
+def normal_force(penetration_m, penetration_rate_m_s, impact_velocity_m_s, model):
+    """Normal contact force magnitude F_n >= 0 (eqs. 16-18 and the Hunt-Crossley/Flores
+    variants). ``impact_velocity_m_s`` is delta-dot at the start of this contact."""
+    if penetration_m <= 0.0:
+        return 0.0
+    elastic = model[L.STIFFNESS_N_M15] * penetration_m * math.sqrt(penetration_m)
+    law = model[L.CONTACT_LAW]
+    if law == L.CONTACT_HERTZ:
+        return elastic
+    e = model[L.RESTITUTION]
+    if law == L.CONTACT_LANKARANI_NIKRAVESH:
+        hysteresis = 0.75 * (1.0 - e * e)
+    elif law == L.CONTACT_HUNT_CROSSLEY:
+        hysteresis = 1.5 * (1.0 - e)
+    else:  # Flores et al. 2011, valid over the whole range of restitution
+        hysteresis = 8.0 * (1.0 - e) / (5.0 * e)
+    force = elastic * (1.0 + hysteresis * penetration_rate_m_s / impact_velocity_m_s)
+    return force if force > 0.0 else 0.0  # a dissipative law must not pull the bodies together
+
+
+@njit(cache=True)
+def evaluate(t, y, impact_velocity_m_s, model, table, period_s, ev):
+    """Evaluate the model at state ``y = [p, p_dot]``, writing the record ``ev`` (layout.EV_*)."""
+    eval_forcing(t, table, period_s, ev, L.EV_LOAD)  # load (3) and omega (3), contiguous in ev
+    px, py, pz = y[0], y[1], y[2]
+    vx, vy, vz = y[3], y[4], y[5]
+    r = math.sqrt(px * px + py * py + pz * pz)
+    if r > 0.0:
+        nx, ny, nz = px / r, py / r, pz / r
+    else:  # exactly centred: no contact, any normal will do for the formulas below
+        nx, ny, nz = 0.0, 0.0, 0.0
+    penetration = r - model[L.CLEARANCE_M]
+    penetration_rate = vx * nx + vy * ny + vz * nz
+    fn = normal_force(penetration, penetration_rate, impact_velocity_m_s, model)
+
+    # eq. 8: sliding velocity of the head's contact point over the cup
+    wx, wy, wz = ev[L.EV_OMEGA], ev[L.EV_OMEGA + 1], ev[L.EV_OMEGA + 2]
+    rb = model[L.HEAD_RADIUS_M]
+    vtx = vx - penetration_rate * nx + rb * (wy * nz - wz * ny)
+    vty = vy - penetration_rate * ny + rb * (wz * nx - wx * nz)
+    vtz = vz - penetration_rate * nz + rb * (wx * ny - wy * nx)
+    speed = math.sqrt(vtx * vtx + vty * vty + vtz * vtz)
+
+    fx = fy = fz = 0.0
+    if fn > 0.0 and speed > 0.0:
+        mu = friction_coefficient(speed, model)
+        scale = -mu * fn / speed  # eq. 21: a follower force opposing the sliding
+        fx, fy, fz = scale * vtx, scale * vty, scale * vtz
+
+    inv_m = 1.0 / model[L.MASS_KG]
+    ev[L.EV_ACCELERATION] = (ev[L.EV_LOAD] - fn * nx + fx) * inv_m
+    ev[L.EV_ACCELERATION + 1] = (ev[L.EV_LOAD + 1] - fn * ny + fy) * inv_m
+    ev[L.EV_ACCELERATION + 2] = (ev[L.EV_LOAD + 2] - fn * nz + fz) * inv_m - model[L.GRAVITY_M_S2]
+    ev[L.EV_NORMAL_FORCE] = fn
+    ev[L.EV_FRICTION] = fx
+    ev[L.EV_FRICTION + 1] = fy
+    ev[L.EV_FRICTION + 2] = fz
+    ev[L.EV_SLIDING_VELOCITY] = vtx
+    ev[L.EV_SLIDING_VELOCITY + 1] = vty
+    ev[L.EV_SLIDING_VELOCITY + 2] = vtz
+    ev[L.EV_NORMAL] = nx
+    ev[L.EV_NORMAL + 1] = ny
+    ev[L.EV_NORMAL + 2] = nz
+    ev[L.EV_PENETRATION] = penetration
+    ev[L.EV_PENETRATION_RATE] = penetration_rate
+
+
+@njit(cache=True)
+def write_sample(t, y, impact_velocity_m_s, model, table, period_s, row):
+    """Fill one output row (layout.OUT_*): state, model record, moment and Hertz stress."""
+    for i in range(6):
+        row[L.OUT_POSITION + i] = y[i]
+    ev = row[L.OUT_EV:L.OUT_EV + L.N_EV]
+    evaluate(t, y, impact_velocity_m_s, model, table, period_s, ev)
+
+    # eq. 25, as the moment the femur supplies: I * d(omega)/dt minus the friction moment
+    # about the head centre (R_b n x F_friction, friction acting on the head).
+    m = row[L.OUT_MOMENT:L.OUT_MOMENT + 3]
+    eval_forcing_rate(t, table, period_s, L.FORCING_OMEGA, m, 0, 3)
+    rb = model[L.HEAD_RADIUS_M]
+    inertia = model[L.INERTIA_KG_M2]
+    nx, ny, nz = ev[L.EV_NORMAL], ev[L.EV_NORMAL + 1], ev[L.EV_NORMAL + 2]
+    fx, fy, fz = ev[L.EV_FRICTION], ev[L.EV_FRICTION + 1], ev[L.EV_FRICTION + 2]
+    m[0] = inertia * m[0] - rb * (ny * fz - nz * fy)
+    m[1] = inertia * m[1] - rb * (nz * fx - nx * fz)
+    m[2] = inertia * m[2] - rb * (nx * fy - ny * fx)
+
+    fn = ev[L.EV_NORMAL_FORCE]
+    if fn > 0.0:
+        a = (0.75 * fn * model[L.EFFECTIVE_RADIUS_M] / model[L.EFFECTIVE_MODULUS_PA]) ** (1.0 / 3.0)
+        row[L.OUT_CONTACT_RADIUS] = a
+        row[L.OUT_CONTACT_PRESSURE] = 1.5 * fn / (math.pi * a * a)
+    else:
+        row[L.OUT_CONTACT_RADIUS] = 0.0
+        row[L.OUT_CONTACT_PRESSURE] = 0.0
+    row[L.OUT_IMPACT_VELOCITY] = impact_velocity_m_s

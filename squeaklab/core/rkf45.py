@@ -1,0 +1,243 @@
+"""Adaptive Runge-Kutta-Fehlberg 4(5) for the head-in-cup model, compiled.
+
+The method is its tableau (C, A, B, E below, as in scipy's ``rk.py``) plus one generic
+embedded step. We propagate the 5th-order solution (local extrapolation) and control the
+error of the embedded 4th-order one, as Shampine & Watts' RKF45 code does.
+
+Dense output is the cubic Hermite interpolant on (y_n, f_n, y_{n+1}, f_{n+1}): third
+order, and free, because f_{n+1} is the first stage of the next step anyway.
+
+Contact onset (delta crossing 0 upwards, eq. 28) is checked after every accepted step. The
+crossing time is found by bisection on the interpolant; the step is cut there and the
+normal velocity at that instant becomes delta-dot^(-) of the new contact, floored at
+``IMPACT_VELOCITY_FLOOR_M_S`` so that a grazing start does not make the dissipation blow up.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from . import layout as L
+from .model import evaluate, write_sample
+
+# Fehlberg (1969), formula 2 of table III.
+RKF45_C = np.array([0.0, 1 / 4, 3 / 8, 12 / 13, 1.0, 1 / 2])
+RKF45_A = np.array([
+    [0.0, 0.0, 0.0, 0.0, 0.0],
+    [1 / 4, 0.0, 0.0, 0.0, 0.0],
+    [3 / 32, 9 / 32, 0.0, 0.0, 0.0],
+    [1932 / 2197, -7200 / 2197, 7296 / 2197, 0.0, 0.0],
+    [439 / 216, -8.0, 3680 / 513, -845 / 4104, 0.0],
+    [-8 / 27, 2.0, -3544 / 2565, 1859 / 4104, -11 / 40],
+])
+RKF45_B5 = np.array([16 / 135, 0.0, 6656 / 12825, 28561 / 56430, -9 / 50, 2 / 55])
+RKF45_B4 = np.array([25 / 216, 0.0, 1408 / 2565, 2197 / 4104, -1 / 5, 0.0])
+RKF45_E = RKF45_B5 - RKF45_B4
+ERROR_EXPONENT = -1.0 / 5.0   # the error estimate is of order 4: h^(4+1)
+SAFETY = 0.9
+MIN_FACTOR = 0.2
+MAX_FACTOR = 5.0
+N_STAGES = 6
+
+
+@njit(cache=True, inline="always")
+def _derivative(y, ev, dydt):
+    for i in range(3):
+        dydt[i] = y[3 + i]
+        dydt[3 + i] = ev[L.EV_ACCELERATION + i]
+
+
+@njit(cache=True)
+def rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, table, period_s):
+    """One embedded step from (t, y) with k[0] = f(t, y) already set.
+
+    Writes the 5th-order solution into ``y_new`` and the error estimate into ``err``.
+    """
+    n = y.shape[0]
+    for s in range(1, N_STAGES):
+        for i in range(n):
+            acc = 0.0
+            for j in range(s):
+                acc += RKF45_A[s, j] * k[j, i]
+            y_stage[i] = y[i] + h * acc
+        evaluate(t + RKF45_C[s] * h, y_stage, impact_velocity, model, table, period_s, ev)
+        _derivative(y_stage, ev, k[s])
+    for i in range(n):
+        acc = 0.0
+        e = 0.0
+        for s in range(N_STAGES):
+            acc += RKF45_B5[s] * k[s, i]
+            e += RKF45_E[s] * k[s, i]
+        y_new[i] = y[i] + h * acc
+        err[i] = h * e
+
+
+@njit(cache=True, inline="always")
+def hermite(theta, h, y0, f0, y1, f1, out):
+    t2 = theta * theta
+    t3 = t2 * theta
+    h00 = 2.0 * t3 - 3.0 * t2 + 1.0
+    h10 = t3 - 2.0 * t2 + theta
+    h01 = -2.0 * t3 + 3.0 * t2
+    h11 = t3 - t2
+    for i in range(y0.shape[0]):
+        out[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i]
+
+
+@njit(cache=True, inline="always")
+def _penetration(y, clearance_m):
+    return math.sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]) - clearance_m
+
+
+@njit(cache=True)
+def _error_norm(y, y_new, err, settings):
+    rtol = settings[L.SET_RTOL]
+    total = 0.0
+    for i in range(6):
+        atol = settings[L.SET_ATOL_POSITION] if i < 3 else settings[L.SET_ATOL_VELOCITY]
+        scale = atol + rtol * max(abs(y[i]), abs(y_new[i]))
+        q = err[i] / scale
+        total += q * q
+    return math.sqrt(total / 6.0)
+
+
+@njit(cache=True)
+def integrate(state, counters, t_stop, t_end, model, table, period_s, settings,
+              out, t_first_sample, sample_rate_hz):
+    """Advance ``state`` (layout.STATE_*) until ``t_stop`` (a progress checkpoint) or
+    ``t_end`` (the end of the run), writing every output sample on the way.
+
+    Sample k of ``out`` is at ``t_first_sample + k / sample_rate_hz``; the caller writes
+    sample 0 (the initial state). ``counters`` carries step counts, the next sample index
+    and the status (layout.STATUS_*) from one call to the next. Returns nothing: on
+    failure the status says why and ``state`` holds the last accepted point.
+    """
+    y = np.empty(6)
+    y_new = np.empty(6)
+    y_stage = np.empty(6)
+    y_interp = np.empty(6)
+    err = np.empty(6)
+    k = np.empty((N_STAGES, 6))
+    f_new = np.empty(6)
+    ev = np.empty(L.N_EV)
+
+    t = state[L.STATE_T]
+    for i in range(6):
+        y[i] = state[L.STATE_Y + i]
+    h = state[L.STATE_H]
+    impact_velocity = state[L.STATE_IMPACT_VELOCITY]
+    clearance = model[L.CLEARANCE_M]
+    floor = model[L.IMPACT_VELOCITY_FLOOR_M_S]
+    max_step = settings[L.SET_MAX_STEP_S]
+    min_step = settings[L.SET_MIN_STEP_S]
+    n_out = out.shape[0]
+
+    evaluate(t, y, impact_velocity, model, table, period_s, ev)
+    _derivative(y, ev, k[0])
+    previous_rejected = False
+    status = L.STATUS_RUNNING
+
+    while t < t_stop and t < t_end:
+        if counters[L.COUNT_ACCEPTED] >= counters[L.COUNT_MAX_STEPS]:
+            status = L.STATUS_STEP_BUDGET
+            break
+        if h > max_step:
+            h = max_step
+        last = t + h >= t_end
+        if last:
+            h = t_end - t
+        rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, table, period_s)
+        norm = _error_norm(y, y_new, err, settings)
+
+        if not (norm <= 1.0):
+            counters[L.COUNT_REJECTED] += 1
+            if math.isfinite(norm):
+                h *= max(MIN_FACTOR, SAFETY * norm ** ERROR_EXPONENT)
+            else:
+                h *= MIN_FACTOR
+            previous_rejected = True
+            if h < min_step:
+                status = L.STATUS_NON_FINITE if not math.isfinite(norm) else L.STATUS_STEP_UNDERFLOW
+                break
+            continue
+
+        t_new = t_end if last else t + h
+        evaluate(t_new, y_new, impact_velocity, model, table, period_s, ev)
+        _derivative(y_new, ev, f_new)
+        h_step = t_new - t
+
+        onset = _penetration(y, clearance) <= 0.0 < _penetration(y_new, clearance)
+        t_onset = t_new
+        if onset:
+            # bisection on the interpolant; keep the upper end so delta > 0 there and the
+            # same crossing is not found again from the new point
+            lo = 0.0
+            hi = 1.0
+            for _ in range(60):
+                mid = 0.5 * (lo + hi)
+                hermite(mid, h_step, y, k[0], y_new, f_new, y_interp)
+                if _penetration(y_interp, clearance) > 0.0:
+                    hi = mid
+                else:
+                    lo = mid
+            hermite(hi, h_step, y, k[0], y_new, f_new, y_interp)
+            t_onset = t + hi * h_step
+            last = False
+
+        # samples up to the new point (or the onset) come from this step's interpolant
+        while counters[L.COUNT_NEXT_SAMPLE] < n_out:
+            idx = counters[L.COUNT_NEXT_SAMPLE]
+            t_k = t_first_sample + idx / sample_rate_hz
+            if t_k > t_onset:
+                break
+            hermite((t_k - t) / h_step, h_step, y, k[0], y_new, f_new, y_stage)
+            write_sample(t_k, y_stage, impact_velocity, model, table, period_s, out[idx])
+            counters[L.COUNT_NEXT_SAMPLE] = idx + 1
+
+        counters[L.COUNT_ACCEPTED] += 1
+        if onset:
+            counters[L.COUNT_CONTACT_ONSETS] += 1
+            t = t_onset
+            for i in range(6):
+                y[i] = y_interp[i]
+            r = math.sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2])
+            rate = (y[0] * y[3] + y[1] * y[4] + y[2] * y[5]) / r
+            impact_velocity = rate if rate > floor else floor
+            evaluate(t, y, impact_velocity, model, table, period_s, ev)
+            _derivative(y, ev, k[0])
+        else:
+            t = t_new
+            for i in range(6):
+                y[i] = y_new[i]
+                k[0, i] = f_new[i]
+        if last:
+            t = t_end
+
+        if norm == 0.0:
+            factor = MAX_FACTOR
+        else:
+            factor = min(MAX_FACTOR, SAFETY * norm ** ERROR_EXPONENT)
+        if previous_rejected:
+            factor = min(1.0, factor)
+        if not last:  # a step shortened to land on t_end says nothing about the next one
+            h = h * factor
+        previous_rejected = False
+
+    if status == L.STATUS_RUNNING and t >= t_end:
+        status = L.STATUS_DONE
+    state[L.STATE_T] = t
+    for i in range(6):
+        state[L.STATE_Y + i] = y[i]
+    state[L.STATE_H] = h
+    state[L.STATE_IMPACT_VELOCITY] = impact_velocity
+    counters[L.COUNT_STATUS] = status
+
+
+@njit(cache=True)
+def derivative(t, y, impact_velocity, model, table, period_s, dydt):
+    """f(t, y) of the state equation (eq. 31), for cross-checks against other solvers."""
+    ev = np.empty(L.N_EV)
+    evaluate(t, y, impact_velocity, model, table, period_s, ev)
+    _derivative(y, ev, dydt)

@@ -1,0 +1,30 @@
+"""Bearing ceramics. Head and liner are the same material (a ceramic-on-ceramic couple)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Material:
+    name: str
+    youngs_modulus_Pa: float
+    poisson_ratio: float
+    density_kg_m3: float
+    source: str
+
+
+MATERIALS: dict[str, Material] = {
+    "biolox-delta": Material(
+        "BIOLOX delta (zirconia-toughened alumina)", 358e9, 0.23, 4370.0,
+        "Askari et al. (seed paper, section 3) and CeramTec's BIOLOX delta data: "
+        "E 358 GPa, nu 0.22-0.23, rho 4370 kg/m3"),
+    "biolox-forte": Material(
+        "BIOLOX forte (alumina)", 380e9, 0.23, 3970.0,
+        "CeramTec's BIOLOX forte data: E 380 GPa, nu 0.23, rho 3970 kg/m3"),
+}
+MATERIALS["alumina"] = MATERIALS["biolox-forte"]
+
+
+def compliance(youngs_modulus_Pa: float, poisson_ratio: float) -> float:
+    """sigma = (1 - nu^2) / E of eq. 20, 1/Pa."""
+    return (1.0 - poisson_ratio**2) / youngs_modulus_Pa
