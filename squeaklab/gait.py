@@ -190,14 +190,18 @@ class Gait:
             load = np.einsum("...ij,...j->...i", femur_rotation(self._angles(tau)), load)
         return load
 
-    def forcing_table(self, intervals: int = FORCING_INTERVALS_PER_CYCLE) -> np.ndarray:
-        """Coefficients (intervals, 6, 4) of a periodic cubic spline of [load_cup, omega] on a
-        uniform grid: the form the compiled core evaluates in O(1)."""
+    def forcing_table(self, intervals: int = FORCING_INTERVALS_PER_CYCLE) -> tuple[np.ndarray, float]:
+        """A periodic cubic spline of [load_cup, omega] on a uniform grid, in the form the
+        compiled core evaluates in O(1) (``core.forcing``): coefficients (intervals, 6, 4)
+        in the knot-normalised local coordinate, and the knot rate in 1/s."""
         t = np.linspace(0.0, self.period_s, intervals + 1)
         values = np.concatenate([self.load_cup_N(t), self.omega_rad_s(t)], axis=1)
         values[-1] = values[0]
         spline = CubicSpline(t, values, axis=0, bc_type="periodic")
-        return np.ascontiguousarray(np.transpose(spline.c, (1, 2, 0)))
+        dt = self.period_s / intervals
+        scale = np.array([dt**3, dt**2, dt, 1.0])[:, None, None]
+        table = np.ascontiguousarray(np.transpose(spline.c * scale, (1, 2, 0)))
+        return table, intervals / self.period_s
 
 
 def preset_gait(name: str, period_s: float = 1.0, body_weight_N: float = 750.0,

@@ -7,13 +7,13 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from .jit import inline_kernel, kernel
 
 from . import layout as L
 from .forcing import eval_forcing, eval_forcing_rate
 
 
-@njit(cache=True)
+@inline_kernel
 def friction_coefficient(speed_m_s, model):
     """mu(|v_t|) >= 0 for the friction law in ``model`` (eq. 22 for Stribeck).
 
@@ -34,7 +34,7 @@ def friction_coefficient(speed_m_s, model):
     return mu_d + (peak - mu_d) * math.exp(-model[L.XI_S_M] * (speed_m_s - v0))
 
 
-@njit(cache=True)
+@inline_kernel
 def normal_force(penetration_m, penetration_rate_m_s, impact_velocity_m_s, model):
     """Normal contact force magnitude F_n >= 0 (eqs. 16-18 and the Hunt-Crossley/Flores
     variants). ``impact_velocity_m_s`` is delta-dot at the start of this contact."""
@@ -55,15 +55,16 @@ def normal_force(penetration_m, penetration_rate_m_s, impact_velocity_m_s, model
     return force if force > 0.0 else 0.0  # a dissipative law must not pull the bodies together
 
 
-@njit(cache=True)
-def evaluate(t, y, impact_velocity_m_s, model, table, period_s, ev):
+@kernel
+def evaluate(t, y, impact_velocity_m_s, model, table, knots_per_s, ev):
     """Evaluate the model at state ``y = [p, p_dot]``, writing the record ``ev`` (layout.EV_*)."""
-    eval_forcing(t, table, period_s, ev, L.EV_LOAD)  # load (3) and omega (3), contiguous in ev
+    eval_forcing(t, table, knots_per_s, ev, L.EV_LOAD)  # load (3) and omega (3), contiguous in ev
     px, py, pz = y[0], y[1], y[2]
     vx, vy, vz = y[3], y[4], y[5]
     r = math.sqrt(px * px + py * py + pz * pz)
     if r > 0.0:
-        nx, ny, nz = px / r, py / r, pz / r
+        inv_r = 1.0 / r
+        nx, ny, nz = px * inv_r, py * inv_r, pz * inv_r
     else:  # exactly centred: no contact, any normal will do for the formulas below
         nx, ny, nz = 0.0, 0.0, 0.0
     penetration = r - model[L.CLEARANCE_M]
@@ -102,18 +103,18 @@ def evaluate(t, y, impact_velocity_m_s, model, table, period_s, ev):
     ev[L.EV_PENETRATION_RATE] = penetration_rate
 
 
-@njit(cache=True)
-def write_sample(t, y, impact_velocity_m_s, model, table, period_s, row):
+@kernel
+def write_sample(t, y, impact_velocity_m_s, model, table, knots_per_s, row):
     """Fill one output row (layout.OUT_*): state, model record, moment and Hertz stress."""
     for i in range(6):
         row[L.OUT_POSITION + i] = y[i]
     ev = row[L.OUT_EV:L.OUT_EV + L.N_EV]
-    evaluate(t, y, impact_velocity_m_s, model, table, period_s, ev)
+    evaluate(t, y, impact_velocity_m_s, model, table, knots_per_s, ev)
 
     # eq. 25, as the moment the femur supplies: I * d(omega)/dt minus the friction moment
     # about the head centre (R_b n x F_friction, friction acting on the head).
     m = row[L.OUT_MOMENT:L.OUT_MOMENT + 3]
-    eval_forcing_rate(t, table, period_s, L.FORCING_OMEGA, m, 0, 3)
+    eval_forcing_rate(t, table, knots_per_s, L.FORCING_OMEGA, m, 0, 3)
     rb = model[L.HEAD_RADIUS_M]
     inertia = model[L.INERTIA_KG_M2]
     nx, ny, nz = ev[L.EV_NORMAL], ev[L.EV_NORMAL + 1], ev[L.EV_NORMAL + 2]

@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from .jit import inline_kernel, kernel
 
 from . import layout as L
 from .model import evaluate, write_sample
@@ -42,15 +42,15 @@ MAX_FACTOR = 5.0
 N_STAGES = 6
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _derivative(y, ev, dydt):
     for i in range(3):
         dydt[i] = y[3 + i]
         dydt[3 + i] = ev[L.EV_ACCELERATION + i]
 
 
-@njit(cache=True)
-def rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, table, period_s):
+@kernel
+def rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, table, knots_per_s):
     """One embedded step from (t, y) with k[0] = f(t, y) already set.
 
     Writes the 5th-order solution into ``y_new`` and the error estimate into ``err``.
@@ -62,7 +62,7 @@ def rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, table, 
             for j in range(s):
                 acc += RKF45_A[s, j] * k[j, i]
             y_stage[i] = y[i] + h * acc
-        evaluate(t + RKF45_C[s] * h, y_stage, impact_velocity, model, table, period_s, ev)
+        evaluate(t + RKF45_C[s] * h, y_stage, impact_velocity, model, table, knots_per_s, ev)
         _derivative(y_stage, ev, k[s])
     for i in range(n):
         acc = 0.0
@@ -74,7 +74,7 @@ def rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, table, 
         err[i] = h * e
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def hermite(theta, h, y0, f0, y1, f1, out):
     t2 = theta * theta
     t3 = t2 * theta
@@ -86,12 +86,12 @@ def hermite(theta, h, y0, f0, y1, f1, out):
         out[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i]
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _penetration(y, clearance_m):
     return math.sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]) - clearance_m
 
 
-@njit(cache=True)
+@kernel
 def _error_norm(y, y_new, err, settings):
     rtol = settings[L.SET_RTOL]
     total = 0.0
@@ -103,8 +103,8 @@ def _error_norm(y, y_new, err, settings):
     return math.sqrt(total / 6.0)
 
 
-@njit(cache=True)
-def integrate(state, counters, t_stop, t_end, model, table, period_s, settings,
+@kernel
+def integrate(state, counters, t_stop, t_end, model, table, knots_per_s, settings,
               out, t_first_sample, sample_rate_hz):
     """Advance ``state`` (layout.STATE_*) until ``t_stop`` (a progress checkpoint) or
     ``t_end`` (the end of the run), writing every output sample on the way.
@@ -134,7 +134,7 @@ def integrate(state, counters, t_stop, t_end, model, table, period_s, settings,
     min_step = settings[L.SET_MIN_STEP_S]
     n_out = out.shape[0]
 
-    evaluate(t, y, impact_velocity, model, table, period_s, ev)
+    evaluate(t, y, impact_velocity, model, table, knots_per_s, ev)
     _derivative(y, ev, k[0])
     previous_rejected = False
     status = L.STATUS_RUNNING
@@ -148,7 +148,7 @@ def integrate(state, counters, t_stop, t_end, model, table, period_s, settings,
         last = t + h >= t_end
         if last:
             h = t_end - t
-        rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, table, period_s)
+        rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, table, knots_per_s)
         norm = _error_norm(y, y_new, err, settings)
 
         if not (norm <= 1.0):
@@ -164,7 +164,7 @@ def integrate(state, counters, t_stop, t_end, model, table, period_s, settings,
             continue
 
         t_new = t_end if last else t + h
-        evaluate(t_new, y_new, impact_velocity, model, table, period_s, ev)
+        evaluate(t_new, y_new, impact_velocity, model, table, knots_per_s, ev)
         _derivative(y_new, ev, f_new)
         h_step = t_new - t
 
@@ -193,7 +193,7 @@ def integrate(state, counters, t_stop, t_end, model, table, period_s, settings,
             if t_k > t_onset:
                 break
             hermite((t_k - t) / h_step, h_step, y, k[0], y_new, f_new, y_stage)
-            write_sample(t_k, y_stage, impact_velocity, model, table, period_s, out[idx])
+            write_sample(t_k, y_stage, impact_velocity, model, table, knots_per_s, out[idx])
             counters[L.COUNT_NEXT_SAMPLE] = idx + 1
 
         counters[L.COUNT_ACCEPTED] += 1
@@ -205,7 +205,7 @@ def integrate(state, counters, t_stop, t_end, model, table, period_s, settings,
             r = math.sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2])
             rate = (y[0] * y[3] + y[1] * y[4] + y[2] * y[5]) / r
             impact_velocity = rate if rate > floor else floor
-            evaluate(t, y, impact_velocity, model, table, period_s, ev)
+            evaluate(t, y, impact_velocity, model, table, knots_per_s, ev)
             _derivative(y, ev, k[0])
         else:
             t = t_new
@@ -235,9 +235,9 @@ def integrate(state, counters, t_stop, t_end, model, table, period_s, settings,
     counters[L.COUNT_STATUS] = status
 
 
-@njit(cache=True)
-def derivative(t, y, impact_velocity, model, table, period_s, dydt):
+@kernel
+def derivative(t, y, impact_velocity, model, table, knots_per_s, dydt):
     """f(t, y) of the state equation (eq. 31), for cross-checks against other solvers."""
     ev = np.empty(L.N_EV)
-    evaluate(t, y, impact_velocity, model, table, period_s, ev)
+    evaluate(t, y, impact_velocity, model, table, knots_per_s, ev)
     _derivative(y, ev, dydt)

@@ -1,0 +1,82 @@
+"""``squeaklab`` commands. Heavy imports happen inside the commands so --help is instant."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="Simulate, analyse and listen to ceramic-on-ceramic hip squeak.")
+
+DEFAULT_RUN = Path("squeaklab-run.npz")
+
+
+def _fail(message: str, code: int = 2) -> None:
+    typer.echo(f"error: {message}", err=True)
+    raise typer.Exit(code)
+
+
+@app.command("config")
+def config_command() -> None:
+    """Print the complete default config, commented, ready to copy and edit."""
+    from squeaklab.config import default_config_toml
+
+    typer.echo(default_config_toml(), nl=False)
+
+
+@app.command("simulate")
+def simulate_command(
+    config: Optional[Path] = typer.Option(None, "--config", "-c", help="TOML config file."),
+    set_: List[str] = typer.Option([], "--set", "-s", metavar="SECTION.KEY=VALUE",
+                                   help="Override one config value (repeatable)."),
+    out: Path = typer.Option(DEFAULT_RUN, "--out", "-o", help="Result file (.npz) to write."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing --out."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress or summary."),
+) -> None:
+    """Integrate the head-in-cup model over the configured gait cycles."""
+    from squeaklab.config import resolve_config
+    from squeaklab.errors import IntegrationError, SqueaklabError
+    from squeaklab.gait import gait_from_config
+    from squeaklab.results import check_output_path
+
+    from .progress import ProgressLine
+
+    try:
+        cfg = resolve_config(config, set_)
+        gait_from_config(cfg["gait"])           # a bad gait file fails before any compile
+        check_output_path(out, overwrite)
+    except SqueaklabError as exc:
+        _fail(str(exc))
+
+    from squeaklab.simulation import simulate
+
+    progress = None if quiet else ProgressLine("simulate")
+    try:
+        result = simulate(cfg, progress=progress)
+    except IntegrationError as exc:
+        path = exc.result.save(out, overwrite=overwrite)
+        typer.echo(f"error: {exc}; the samples computed so far are in {path}", err=True)
+        raise typer.Exit(1)
+    except SqueaklabError as exc:
+        _fail(str(exc))
+    path = result.save(out, overwrite=overwrite)
+    if not quiet:
+        md = result.metadata
+        pen = result.penetration_m
+        typer.echo(
+            f"wrote {path}: {md['duration_s']:.3f} s at {md['sample_rate_Hz']:.0f} Hz, "
+            f"{md['accepted_steps']:,} steps ({md['rejected_steps']:,} rejected) in "
+            f"{md['wall_time_s']:.2f} s; max penetration {1e6 * pen.max():.3f} um, "
+            f"max normal force {result.normal_force_N.max():.0f} N, first impact "
+            f"delta-dot(-) {max(md['impact_velocity_m_s']['values_in_use']):.3f} m/s")
+
+
+def run() -> None:
+    """Console-script entry point: user errors never end in a traceback."""
+    try:
+        app()
+    except KeyboardInterrupt:
+        typer.echo("interrupted", err=True)
+        sys.exit(130)
