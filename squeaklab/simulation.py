@@ -145,15 +145,17 @@ def simulate(config: Mapping | str | None = None, *, overrides=None, gait: Gait 
 
     state = np.zeros(L.N_STATE)
     state[L.STATE_T] = t0
-    impact_velocity = model[L.IMPACT_VELOCITY_FLOOR_M_S]
     if initial_position_m is not None:
         position = np.asarray(initial_position_m, dtype=float)
-        impact_velocity = cfg["contact"]["reference_impact_velocity_m_s"]
     elif solver["initial_state"] == "equilibrium":
         position = _equilibrium_position(cfg, gait, t0)
-        impact_velocity = cfg["contact"]["reference_impact_velocity_m_s"]
     else:
         position = np.zeros(3)
+    # A start inside a contact has no impact to take delta-dot(-) from: use the reference.
+    # Out of contact it is unused until the first onset sets it.
+    in_contact = np.linalg.norm(position) > cfg["implant"]["radial_clearance_m"]
+    impact_velocity = (cfg["contact"]["reference_impact_velocity_m_s"] if in_contact
+                       else model[L.IMPACT_VELOCITY_FLOOR_M_S])
     if initial_impact_velocity_m_s is not None:
         impact_velocity = float(initial_impact_velocity_m_s)
     state[L.STATE_Y:L.STATE_Y + 3] = position

@@ -8,8 +8,8 @@ Dense output is the cubic Hermite interpolant on (y_n, f_n, y_{n+1}, f_{n+1}): t
 order, and free, because f_{n+1} is the first stage of the next step anyway.
 
 Contact onset (delta crossing 0 upwards, eq. 28) is checked after every accepted step. The
-crossing time is found by bisection on the interpolant; the step is cut there and the
-normal velocity at that instant becomes delta-dot^(-) of the new contact, floored at
+crossing time is found by bisection on the interpolant, the step is redone up to it, and
+the normal velocity there becomes delta-dot^(-) of the new contact, floored at
 ``IMPACT_VELOCITY_FLOOR_M_S`` so that a grazing start does not make the dissipation blow up.
 """
 from __future__ import annotations
@@ -40,6 +40,11 @@ SAFETY = 0.9
 MIN_FACTOR = 0.2
 MAX_FACTOR = 5.0
 N_STAGES = 6
+# an onset found right at the start of a step still advances time by this fraction of it
+MIN_ONSET_FRACTION = 1e-6
+# a free-flight step may reach no deeper than this into the cup; deeper, it is retried
+ONSET_OVERSHOOT_M = 1e-9
+OVERSHOOT_NORM = 32.0        # the error norm charged to such a step: the controller then takes 0.45 h
 
 
 @inline_kernel
@@ -49,19 +54,31 @@ def _derivative(y, ev, dydt):
         dydt[3 + i] = ev[L.EV_ACCELERATION + i]
 
 
+@inline_kernel
+def _penetration(y, clearance_m):
+    return math.sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]) - clearance_m
+
+
 @kernel
-def rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, table, knots_per_s):
+def rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, table, knots_per_s,
+            track_penetration):
     """One embedded step from (t, y) with k[0] = f(t, y) already set.
 
     Writes the 5th-order solution into ``y_new`` and the error estimate into ``err``.
+    Returns the deepest penetration over the stages when ``track_penetration`` is set
+    (else -inf): Fehlberg's stage 2 has zero weight in both solutions, so a contact
+    force felt only there would be invisible to the error estimate.
     """
     n = y.shape[0]
+    deepest = -math.inf
     for s in range(1, N_STAGES):
         for i in range(n):
             acc = 0.0
             for j in range(s):
                 acc += RKF45_A[s, j] * k[j, i]
             y_stage[i] = y[i] + h * acc
+        if track_penetration:
+            deepest = max(deepest, _penetration(y_stage, model[L.CLEARANCE_M]))
         evaluate(t + RKF45_C[s] * h, y_stage, impact_velocity, model, table, knots_per_s, ev)
         _derivative(y_stage, ev, k[s])
     for i in range(n):
@@ -72,6 +89,7 @@ def rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, table, 
             e += RKF45_E[s] * k[s, i]
         y_new[i] = y[i] + h * acc
         err[i] = h * e
+    return deepest
 
 
 @inline_kernel
@@ -84,11 +102,6 @@ def hermite(theta, h, y0, f0, y1, f1, out):
     h11 = t3 - t2
     for i in range(y0.shape[0]):
         out[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i]
-
-
-@inline_kernel
-def _penetration(y, clearance_m):
-    return math.sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]) - clearance_m
 
 
 @kernel
@@ -148,8 +161,12 @@ def integrate(state, counters, t_stop, t_end, model, table, knots_per_s, setting
         last = t + h >= t_end
         if last:
             h = t_end - t
-        rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, table, knots_per_s)
+        free_flight = _penetration(y, clearance) <= 0.0
+        deepest = rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, table,
+                          knots_per_s, free_flight)
         norm = _error_norm(y, y_new, err, settings)
+        if free_flight and deepest > ONSET_OVERSHOOT_M and norm <= 1.0:
+            norm = OVERSHOOT_NORM   # reached too deep into the cup: retry shorter
 
         if not (norm <= 1.0):
             counters[L.COUNT_REJECTED] += 1
@@ -168,11 +185,10 @@ def integrate(state, counters, t_stop, t_end, model, table, knots_per_s, setting
         _derivative(y_new, ev, f_new)
         h_step = t_new - t
 
-        onset = _penetration(y, clearance) <= 0.0 < _penetration(y_new, clearance)
-        t_onset = t_new
-        if onset:
-            # bisection on the interpolant; keep the upper end so delta > 0 there and the
-            # same crossing is not found again from the new point
+        if _penetration(y, clearance) <= 0.0 < _penetration(y_new, clearance):
+            # The force switched on inside this step, so its interpolant is poor past the
+            # onset. Estimate the onset on it, then redo the step up to there: that part
+            # is free flight, so the state at the onset (and delta-dot(-)) comes out right.
             lo = 0.0
             hi = 1.0
             for _ in range(60):
@@ -182,36 +198,43 @@ def integrate(state, counters, t_stop, t_end, model, table, knots_per_s, setting
                     hi = mid
                 else:
                     lo = mid
-            hermite(hi, h_step, y, k[0], y_new, f_new, y_interp)
-            t_onset = t + hi * h_step
+            h_step = max(hi, MIN_ONSET_FRACTION) * h_step
+            rk_step(t, y, h_step, k, y_new, y_stage, err, ev, impact_velocity, model, table,
+                    knots_per_s, False)
+            t_new = t + h_step
+            evaluate(t_new, y_new, impact_velocity, model, table, knots_per_s, ev)
+            _derivative(y_new, ev, f_new)
             last = False
+        onset = _penetration(y, clearance) <= 0.0 < _penetration(y_new, clearance)
+        h_contact = math.inf
 
-        # samples up to the new point (or the onset) come from this step's interpolant
+        # samples up to the new point come from this step's interpolant
         while counters[L.COUNT_NEXT_SAMPLE] < n_out:
             idx = counters[L.COUNT_NEXT_SAMPLE]
             t_k = t_first_sample + idx / sample_rate_hz
-            if t_k > t_onset:
+            if t_k > t_new:
                 break
             hermite((t_k - t) / h_step, h_step, y, k[0], y_new, f_new, y_stage)
             write_sample(t_k, y_stage, impact_velocity, model, table, knots_per_s, out[idx])
             counters[L.COUNT_NEXT_SAMPLE] = idx + 1
 
         counters[L.COUNT_ACCEPTED] += 1
+        t = t_new
+        for i in range(6):
+            y[i] = y_new[i]
+            k[0, i] = f_new[i]
         if onset:
             counters[L.COUNT_CONTACT_ONSETS] += 1
-            t = t_onset
-            for i in range(6):
-                y[i] = y_interp[i]
             r = math.sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2])
             rate = (y[0] * y[3] + y[1] * y[4] + y[2] * y[5]) / r
             impact_velocity = rate if rate > floor else floor
             evaluate(t, y, impact_velocity, model, table, knots_per_s, ev)
             _derivative(y, ev, k[0])
-        else:
-            t = t_new
-            for i in range(6):
-                y[i] = y_new[i]
-                k[0, i] = f_new[i]
+            # start the contact on its own time scale: a tenth of (Hertz peak penetration
+            # at this speed) / speed, about 1/30 of the impact duration
+            peak = (1.25 * model[L.MASS_KG] * impact_velocity * impact_velocity
+                    / model[L.STIFFNESS_N_M15]) ** 0.4
+            h_contact = 0.1 * peak / impact_velocity
         if last:
             t = t_end
 
@@ -223,6 +246,8 @@ def integrate(state, counters, t_stop, t_end, model, table, knots_per_s, setting
             factor = min(1.0, factor)
         if not last:  # a step shortened to land on t_end says nothing about the next one
             h = h * factor
+        if onset and h > h_contact:
+            h = h_contact
         previous_rejected = False
 
     if status == L.STATUS_RUNNING and t >= t_end:

@@ -1,0 +1,163 @@
+"""The model against the numbers physics gives (DESIGN.md section 2)."""
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import squeaklab
+from squeaklab import Gait
+from squeaklab.config import resolve_config
+from squeaklab.simulation import derived_quantities
+
+from conftest import HEAD_28MM, angle_deg, with_sections
+
+G = 9.81
+
+
+def derived(cfg):
+    return derived_quantities(resolve_config(cfg))
+
+
+def test_stiffness_and_mass_of_the_28mm_head():
+    d = derived(HEAD_28MM)
+    assert d["contact_stiffness_N_m1_5"] == pytest.approx(5.00e11, rel=5e-3)
+    assert d["head_mass_kg"] == pytest.approx(0.0502, abs=5e-5)
+    assert d["head_inertia_kg_m2"] == pytest.approx(0.4 * d["head_mass_kg"] * 0.014**2)
+
+
+def test_settled_penetration_under_constant_load_is_hertzian():
+    cfg = with_sections(HEAD_28MM, {"friction": {"law": "none"}})
+    run = squeaklab.simulate(cfg, gait=Gait.steady((0.0, 0.0, 2000.0)), duration_s=0.02)
+    d = run.metadata["derived"]
+    net_load = 2000.0 - d["head_mass_kg"] * G     # gravity is part of the load it carries
+    expected = (net_load / d["contact_stiffness_N_m1_5"]) ** (2.0 / 3.0)
+    assert expected == pytest.approx(2.52e-6, abs=0.005e-6)
+    settled = run.penetration_m[run.time_s > 0.015]
+    assert settled.mean() == pytest.approx(expected, rel=1e-3)
+    # it started at the centre, so the first contact was a real impact
+    assert run.metadata["impact_velocity_m_s"]["values_in_use"][-1] > 1.0
+
+
+def test_sliding_head_settles_at_the_friction_angle():
+    """Constant load, head turning at 2 rad/s about an axis normal to it, Coulomb mu: the
+    contact normal leans atan(mu) from the load (the in-line oscillation about that angle
+    is not damped by constant-magnitude friction, so we compare the time mean)."""
+    cfg = with_sections(HEAD_28MM, {"friction": {"law": "coulomb", "dynamic": 0.15}})
+    run = squeaklab.simulate(cfg, gait=Gait.steady((0.0, 0.0, 2000.0), (2.0, 0.0, 0.0)),
+                             duration_s=0.05)
+    mass = run.metadata["derived"]["head_mass_kg"]
+    net = np.array([0.0, 0.0, 2000.0 - mass * G])
+    later = run.time_s >= 0.01
+    lean = angle_deg(run.contact_normal[later], net)
+    assert lean.mean() == pytest.approx(math.degrees(math.atan(0.15)), abs=0.05)
+    assert math.degrees(math.atan(0.15)) == pytest.approx(8.53, abs=0.005)
+
+
+def test_small_tangential_oscillation_is_a_pendulum_of_length_c_plus_delta():
+    cfg = with_sections(HEAD_28MM, {"friction": {"law": "none"}})
+    d = derived(cfg)
+    mass, c = d["head_mass_kg"], 50e-6
+    net = 2000.0 - mass * G
+    delta = (net / d["contact_stiffness_N_m1_5"]) ** (2.0 / 3.0)
+    tilt = math.radians(0.5)
+    start = (c + delta) * np.array([math.sin(tilt), 0.0, math.cos(tilt)])
+    run = squeaklab.simulate(cfg, gait=Gait.steady((0.0, 0.0, 2000.0)),
+                             initial_position_m=start, duration_s=0.01)
+    x = run.position_m[:, 0] - run.position_m[:, 0].mean()
+    t = run.time_s
+    up = np.flatnonzero((x[:-1] < 0) & (x[1:] >= 0))
+    crossings = t[up] - x[up] * (t[up + 1] - t[up]) / (x[up + 1] - x[up])
+    measured = (crossings.size - 1) / (crossings[-1] - crossings[0])
+    expected = math.sqrt(net / (mass * (c + delta))) / (2 * math.pi)
+    assert expected == pytest.approx(4.38e3, abs=5.0)
+    assert measured == pytest.approx(expected, rel=5e-3)
+
+
+def _rebound_ratio_reference(cfg, impact_speed):
+    """Independent 1-D impact of the same law with scipy DOP853."""
+    r = resolve_config(cfg)
+    d = derived_quantities(r)
+    e = r["contact"]["restitution"]
+    hysteresis = {"hertz": 0.0, "lankarani-nikravesh": 0.75 * (1 - e * e),
+                  "hunt-crossley": 1.5 * (1 - e), "flores": 8 * (1 - e) / (5 * e)}[r["contact"]["model"]]
+    k, m = d["contact_stiffness_N_m1_5"], d["head_mass_kg"]
+
+    def rhs(_, s):
+        delta, rate = s
+        force = k * max(delta, 0.0) ** 1.5 * (1 + hysteresis * rate / impact_speed)
+        return [rate, -max(force, 0.0) / m]
+
+    def separated(_, s):
+        return s[0]
+    separated.terminal, separated.direction = True, -1
+    sol = solve_ivp(rhs, (0, 1e-2), [1e-30, impact_speed], method="DOP853", rtol=1e-11,
+                    atol=[1e-18, 1e-12], events=separated)
+    return -sol.y_events[0][0][1] / impact_speed
+
+
+@pytest.mark.parametrize("law, impact_speed", [
+    ("lankarani-nikravesh", 0.05), ("lankarani-nikravesh", 0.5),
+    ("hunt-crossley", 0.5), ("flores", 0.5), ("hertz", 0.5)])
+def test_impact_rebound_matches_an_independent_integration(law, impact_speed):
+    cfg = with_sections(HEAD_28MM, {"contact": {"model": law, "restitution": 0.9},
+                                    "friction": {"law": "none"}, "gait": {"gravity_m_s2": 0.0}})
+    gap = 1e-6
+    run = squeaklab.simulate(cfg, gait=Gait.steady((0.0, 0.0, 0.0)),
+                             initial_position_m=(50e-6 - gap, 0.0, 0.0),
+                             initial_velocity_m_s=(impact_speed, 0.0, 0.0),
+                             duration_s=2 * gap / impact_speed + 1e-4)
+    # one impact: 100 us after it the head has not crossed the 100 um cup diameter
+    assert run.metadata["contact_onsets"] == 1
+    # the onset was located: delta-dot(-) is the approach speed itself
+    assert max(run.metadata["impact_velocity_m_s"]["values_in_use"]) == pytest.approx(
+        impact_speed, rel=1e-6)
+    assert run.penetration_m[-1] < 0          # separated again by the end
+    ratio = -run.velocity_m_s[-1, 0] / impact_speed
+    assert ratio == pytest.approx(_rebound_ratio_reference(cfg, impact_speed), rel=5e-3)
+    if law == "hertz":
+        assert ratio == pytest.approx(1.0, abs=1e-4)  # purely elastic
+
+
+@pytest.mark.parametrize("preset", ["iso14242-1", "walking"])
+def test_ideal_joint_normal_follows_the_load(preset):
+    run = squeaklab.simulate({"friction": {"law": "none"}, "gait": {"preset": preset}})
+    # from the centre start the head needs ~0.2 ms to reach the cup; allow 5 ms
+    loaded = (np.linalg.norm(run.load_N, axis=1) > 500.0) & (run.time_s > 5e-3)
+    assert loaded.mean() > 0.4
+    lean = angle_deg(run.contact_normal[loaded], run.load_N[loaded])
+    assert lean.max() < 0.5
+    if preset == "walking":   # the load turns with the femur: the test is not trivial
+        swing = np.ptp(angle_deg(run.load_N[loaded], run.load_N[loaded][0]))
+        assert swing > 5.0
+
+
+def test_moment_and_contact_stress_follow_their_formulas(default_run):
+    run = default_run
+    d = run.metadata["derived"]
+    rb = run.metadata["config"]["implant"]["head_radius_m"]
+    i = int(np.argmax(run.normal_force_N))
+    fn = run.normal_force_N[i]
+    a = (3 * fn * d["effective_radius_m"] / (4 * d["effective_modulus_Pa"])) ** (1 / 3)
+    assert run.contact_radius_m[i] == pytest.approx(a, rel=1e-12)
+    assert run.contact_pressure_Pa[i] == pytest.approx(3 * fn / (2 * np.pi * a * a), rel=1e-12)
+    # friction moment about the head centre; the inertial term is I * d(omega)/dt
+    domega = np.gradient(run.angular_velocity_rad_s, run.time_s, axis=0)
+    friction_moment = -rb * np.cross(run.contact_normal, run.friction_force_N)
+    expected = d["head_inertia_kg_m2"] * domega + friction_moment
+    assert np.allclose(run.moment_Nm[1:-1], expected[1:-1], atol=1e-6)
+    assert np.abs(friction_moment).max() > 1.0   # friction moments of the order mu F R_b
+
+
+def test_default_run_is_in_contact_through_stance_and_squeaks_in_the_audible_band(default_run):
+    run = default_run
+    assert run.complete
+    stance = (run.time_s > 0.05) & (run.time_s < 0.55)
+    assert (run.penetration_m[stance] > 0).mean() > 0.99
+    # tangential vibration under load lies in the pendulum band (DESIGN.md section 2)
+    window = (run.time_s >= 0.45) & (run.time_s < 0.5)
+    x = run.acceleration_m_s2[window, 0]
+    spectrum = np.abs(np.fft.rfft((x - x.mean()) * np.hanning(x.size)))
+    freqs = np.fft.rfftfreq(x.size, 1 / run.metadata["sample_rate_Hz"])
+    peak = freqs[np.argmax(spectrum[10:]) + 10]
+    assert 400.0 < peak < 7500.0   # in-vivo squeak range (Walter et al.)
