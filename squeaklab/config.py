@@ -154,7 +154,8 @@ def _coerce(field: Field, value):
     elif not isinstance(value, str):
         raise ConfigError(field.name, value, "must be a string")
     if field.choices and value not in field.choices:
-        close = difflib.get_close_matches(str(value), field.choices, n=1)
+        close = ([c for c in field.choices if c.startswith(str(value))]
+                 or difflib.get_close_matches(str(value), field.choices, n=1))
         hint = f" (did you mean {close[0]!r}?)" if close else ""
         raise ConfigError(field.name, value, f"must be one of {', '.join(field.choices)}{hint}")
     if field.check is not None and not field.check(value):

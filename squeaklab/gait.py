@@ -261,18 +261,18 @@ def read_gait_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     cols = {name: data[:, header.index(name)] for name in GAIT_COLUMNS}
     time = cols["time_s"]
     if time[0] != 0.0:
-        raise GaitFileError(f"{where}: the first time is {time[0]!r} s; a cycle starts at 0")
+        raise GaitFileError(f"{where}: the first time is {time[0]:.12g} s; a cycle starts at 0")
     steps = np.diff(time)
     if np.any(steps <= 0):
         k = int(np.argmax(steps <= 0))
         raise GaitFileError(f"{where}: time_s must increase strictly; line {k + 3} has "
-                            f"{time[k + 1]!r} after {time[k]!r}")
+                            f"{time[k + 1]:.12g} after {time[k]:.12g}")
     for name in GAIT_COLUMNS[1:]:
         first, last = cols[name][0], cols[name][-1]
         if not math.isclose(first, last, rel_tol=1e-6, abs_tol=1e-9):
             raise GaitFileError(
-                f"{where}: the last row must close the cycle, but {name} is {last!r} there and "
-                f"{first!r} at t = 0; append a row at the cycle length repeating the first row")
+                f"{where}: the last row must close the cycle, but {name} is {last:.12g} there and "
+                f"{first:.12g} at t = 0; append a row at the cycle length repeating the first row")
     load = np.column_stack([cols["load_x_N"], cols["load_y_N"], cols["load_z_N"]])
     angles = np.column_stack([cols["flexion_deg"], cols["abduction_deg"], cols["rotation_deg"]])
     load[-1], angles[-1] = load[0], angles[0]
@@ -291,7 +291,7 @@ def gait_from_config(gait_cfg: dict) -> Gait:
         time, load, angles = read_gait_csv(gait_cfg["file"])
         if not math.isclose(time[-1], gait_cfg["period_s"], rel_tol=1e-9):
             raise ConfigError("gait.period_s", gait_cfg["period_s"],
-                              f"the gait file covers {time[-1]!r} s; set gait.period_s to that "
+                              f"the gait file covers {time[-1]:.12g} s; set gait.period_s to that "
                               "(a file is not stretched)")
         return Gait(Path(gait_cfg["file"]).name, float(time[-1]), time, load, angles,
                     frame, gait_cfg["rotation_model"])

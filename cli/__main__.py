@@ -1,0 +1,3 @@
+from squeaklab.cli.main import run
+
+run()
