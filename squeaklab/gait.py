@@ -25,25 +25,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicSpline, PchipInterpolator
 
 from .errors import GaitFileError
+from .spline import PeriodicSpline, smooth_periodic_curve
 
 GAIT_COLUMNS = ("time_s", "load_x_N", "load_y_N", "load_z_N",
                 "flexion_deg", "abduction_deg", "rotation_deg")
 MIN_GAIT_ROWS = 10
 FORCING_INTERVALS_PER_CYCLE = 2000   # 0.5 ms knots at 1 s: well below the load's time scales
-
-
-def _periodic_pchip(keypoints: list[tuple[float, float]], phase: np.ndarray) -> np.ndarray:
-    """Shape-preserving (no overshoot) periodic curve through (phase, value) keypoints."""
-    pts = sorted(keypoints)
-    x = np.array([p[0] for p in pts])
-    v = np.array([p[1] for p in pts])
-    xs = np.concatenate([x - 1.0, x, x + 1.0])
-    vs = np.concatenate([v, v, v])
-    keep = np.concatenate([[True], np.diff(xs) > 1e-12])
-    return PchipInterpolator(xs[keep], vs[keep])(np.mod(phase, 1.0))
 
 
 def _iso14242_1(phase: np.ndarray, body_weight_N: float):
@@ -55,7 +44,7 @@ def _iso14242_1(phase: np.ndarray, body_weight_N: float):
     is fixed to the cup, which sits at 30 deg there for 45 deg in vivo: in our pelvis
     frame it points up and 15 deg medially, fixed.
     """
-    magnitude = _periodic_pchip([(0.0, 300.0), (0.125, 3000.0), (0.31, 1500.0),
+    magnitude = smooth_periodic_curve([(0.0, 300.0), (0.125, 3000.0), (0.31, 1500.0),
                                  (0.50, 3000.0), (0.62, 300.0), (0.80, 300.0)], phase)
     tilt = math.radians(15.0)
     direction = np.array([math.sin(tilt), 0.0, math.cos(tilt)])
@@ -81,9 +70,9 @@ def _walking(phase: np.ndarray, body_weight_N: float):
     swing about 25 %BW; direction fixed in the femur frame (above). The angle curves are
     smooth approximations of typical level-walking hip kinematics (flexion +30/-10 deg,
     ab/adduction +3/-5 deg, rotation +3/-7 deg)."""
-    magnitude = body_weight_N * _periodic_pchip(
-        [(0.0, 0.9), (0.16, 2.38), (0.31, 1.65), (0.50, 2.20), (0.62, 0.30),
-         (0.75, 0.22), (0.92, 0.30)], phase)
+    magnitude = body_weight_N * smooth_periodic_curve(
+        [(0.16, 2.38), (0.31, 1.65), (0.50, 2.20), (0.62, 0.30), (0.75, 0.22),
+         (0.92, 0.30)], phase)
     angles = np.column_stack([
         10.0 + 20.0 * np.cos(2 * np.pi * phase),
         -1.0 - 4.0 * np.sin(2 * np.pi * phase),
@@ -151,15 +140,15 @@ class Gait:
     load_frame: str = "cup"
     rotation_model: str = "cardan"
     angular_velocity_rad_s: np.ndarray | None = None
-    _load: CubicSpline = field(init=False, repr=False)
-    _angles: CubicSpline = field(init=False, repr=False)
+    _load: PeriodicSpline = field(init=False, repr=False)
+    _angles: PeriodicSpline = field(init=False, repr=False)
 
     def __post_init__(self):
         self.time_s = np.asarray(self.time_s, dtype=float)
         self.load_N = np.asarray(self.load_N, dtype=float).reshape(-1, 3)
         self.angles_deg = np.asarray(self.angles_deg, dtype=float).reshape(-1, 3)
-        self._load = CubicSpline(self.time_s, self.load_N, axis=0, bc_type="periodic")
-        self._angles = CubicSpline(self.time_s, self.angles_deg, axis=0, bc_type="periodic")
+        self._load = PeriodicSpline(self.time_s, self.load_N)
+        self._angles = PeriodicSpline(self.time_s, self.angles_deg)
 
     @classmethod
     def steady(cls, load_cup_N=(0.0, 0.0, 2000.0), angular_velocity_rad_s=(0.0, 0.0, 0.0),
@@ -197,7 +186,7 @@ class Gait:
         t = np.linspace(0.0, self.period_s, intervals + 1)
         values = np.concatenate([self.load_cup_N(t), self.omega_rad_s(t)], axis=1)
         values[-1] = values[0]
-        spline = CubicSpline(t, values, axis=0, bc_type="periodic")
+        spline = PeriodicSpline(t, values)
         dt = self.period_s / intervals
         scale = np.array([dt**3, dt**2, dt, 1.0])[:, None, None]
         table = np.ascontiguousarray(np.transpose(spline.c * scale, (1, 2, 0)))

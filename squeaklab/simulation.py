@@ -173,24 +173,18 @@ def simulate(config: Mapping | str | None = None, *, overrides=None, gait: Gait 
     settings[L.SET_MIN_STEP_S] = max(1e-15, 64 * sys.float_info.epsilon * t_end)
     counters = np.zeros(L.N_COUNTERS, dtype=np.int64)
     counters[L.COUNT_MAX_STEPS] = solver["max_steps"]
-    counters[L.COUNT_NEXT_SAMPLE] = 1
 
     out = np.empty((n_out, L.N_OUT))
-    core.write_sample(t0, state[L.STATE_Y:L.STATE_Y + 6].copy(), impact_velocity, model, table,
-                      knots_per_s, out[0])
     wall_start = time.perf_counter()
-    if t_end > t0:
-        windows = np.linspace(t0, t_end, PROGRESS_WINDOWS + 1)[1:]
-        for t_stop in windows:
-            core.integrate(state, counters, t_stop, t_end, model, table, knots_per_s, settings,
-                           out, t0, fs)
-            if progress is not None:
-                progress(float(state[L.STATE_T]) - t0, t_end - t0,
-                         int(counters[L.COUNT_ACCEPTED]))
-            if counters[L.COUNT_STATUS] != L.STATUS_RUNNING:
-                break
-    else:
-        counters[L.COUNT_STATUS] = L.STATUS_DONE
+    # progress checkpoints; a zero-length run makes one call that writes sample 0
+    checkpoints = np.linspace(t0, t_end, PROGRESS_WINDOWS + 1)[1:] if t_end > t0 else [t0]
+    for t_stop in checkpoints:
+        core.integrate(state, counters, t_stop, t_end, model, table, knots_per_s, settings,
+                       out, t0, fs)
+        if progress is not None:
+            progress(float(state[L.STATE_T]) - t0, t_end - t0, int(counters[L.COUNT_ACCEPTED]))
+        if counters[L.COUNT_STATUS] != L.STATUS_RUNNING:
+            break
     wall = time.perf_counter() - wall_start
 
     status = int(counters[L.COUNT_STATUS])

@@ -122,8 +122,8 @@ def integrate(state, counters, t_stop, t_end, model, table, knots_per_s, setting
     """Advance ``state`` (layout.STATE_*) until ``t_stop`` (a progress checkpoint) or
     ``t_end`` (the end of the run), writing every output sample on the way.
 
-    Sample k of ``out`` is at ``t_first_sample + k / sample_rate_hz``; the caller writes
-    sample 0 (the initial state). ``counters`` carries step counts, the next sample index
+    Sample k of ``out`` is at ``t_first_sample + k / sample_rate_hz``; sample 0 is the
+    initial state, written by the first call. ``counters`` carries step counts, the next sample index
     and the status (layout.STATUS_*) from one call to the next. Returns nothing: on
     failure the status says why and ``state`` holds the last accepted point.
     """
@@ -147,6 +147,9 @@ def integrate(state, counters, t_stop, t_end, model, table, knots_per_s, setting
     min_step = settings[L.SET_MIN_STEP_S]
     n_out = out.shape[0]
 
+    if counters[L.COUNT_NEXT_SAMPLE] == 0 and n_out > 0:   # the initial state is sample 0
+        write_sample(t, y, impact_velocity, model, table, knots_per_s, out[0])
+        counters[L.COUNT_NEXT_SAMPLE] = 1
     evaluate(t, y, impact_velocity, model, table, knots_per_s, ev)
     _derivative(y, ev, k[0])
     previous_rejected = False
