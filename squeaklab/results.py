@@ -49,11 +49,18 @@ class Result:
             with os.fdopen(fd, "wb") as fh:
                 np.savez(fh, metadata=np.array(json.dumps(self.metadata, sort_keys=True)),
                          **self.arrays)
+            os.chmod(tmp, 0o666 & ~_umask())   # mkstemp makes 0600; a result is an ordinary file
             os.replace(tmp, path)
         except BaseException:
             Path(tmp).unlink(missing_ok=True)
             raise
         return path
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def check_output_path(path: str | Path, overwrite: bool) -> Path:

@@ -25,6 +25,14 @@ def test_round_trip_keeps_every_array_and_the_metadata(tmp_path, short_run):
         assert getattr(back, name).shape == (n, 3), name
 
 
+def test_saved_file_has_ordinary_permissions(tmp_path, short_run):
+    import os
+    path = short_run.save(tmp_path / "r.npz")
+    mask = os.umask(0)
+    os.umask(mask)
+    assert path.stat().st_mode & 0o777 == 0o666 & ~mask
+
+
 def test_save_refuses_to_overwrite(tmp_path, short_run):
     path = short_run.save(tmp_path / "r.npz")
     with pytest.raises(OutputError, match="exists"):
