@@ -1,0 +1,122 @@
+"""Compiled per-frame kernel of the fundamental-frequency tracker (see ``pitch.py``)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..core import _cache
+
+_cache.configure()
+from ..core.jit import kernel  # noqa: E402
+
+MAX_PEAKS = 24
+MAX_DIVISOR = 8
+MAX_HARMONICS = 12
+DB_PER_NEPER_POWER = 10.0 / math.log(10.0)
+
+
+@kernel
+def analyse_frames(power, bin_hz, fmin_hz, fmax_hz, prominence_db, match_tolerance,
+                   lobe_bins, f0_out, confidence_out, prominence_out):
+    """For each row of ``power`` (|X|^2 of a zero-padded Hann frame): f0 (nan if
+    unvoiced), harmonic energy fraction and the fundamental's prominence in dB."""
+    n_frames, n_bins = power.shape
+    peak_f = np.empty(MAX_PEAKS)
+    peak_db = np.empty(MAX_PEAKS)
+    peak_bin = np.empty(MAX_PEAKS, dtype=np.int64)
+    lo_bin = max(1, int(0.5 * fmin_hz / bin_hz))
+    hi_bin = n_bins - 2
+    sample = np.empty((hi_bin - lo_bin) // 4 + 1)
+    threshold = 10.0 ** (prominence_db / 10.0)
+    for fr in range(n_frames):
+        p = power[fr]
+        # robust noise floor: median power over the band (every 4th bin is plenty)
+        m = 0
+        for b in range(lo_bin, hi_bin, 4):
+            sample[m] = p[b]
+            m += 1
+        floor = np.median(sample[:m]) + 1e-300
+        # the strongest local maxima above the prominence threshold
+        n_peaks = 0
+        for b in range(max(lo_bin, 1), hi_bin):
+            v = p[b]
+            if v > threshold * floor and v >= p[b - 1] and v > p[b + 1]:
+                # parabola through the log power of three bins: vertex position and height
+                a, c, d = math.log(p[b - 1] + 1e-300), math.log(v), math.log(p[b + 1] + 1e-300)
+                denom = a - 2.0 * c + d
+                offset = 0.5 * (a - d) / denom if denom < 0.0 else 0.0
+                level_db = DB_PER_NEPER_POWER * (c - 0.25 * (a - d) * offset - math.log(floor))
+                if n_peaks < MAX_PEAKS:
+                    slot = n_peaks
+                    n_peaks += 1
+                else:   # full: replace the weakest peak kept so far, if this one is stronger
+                    slot = 0
+                    for q in range(1, MAX_PEAKS):
+                        if peak_db[q] < peak_db[slot]:
+                            slot = q
+                    if peak_db[slot] >= level_db:
+                        continue
+                peak_f[slot] = (b + offset) * bin_hz
+                peak_db[slot] = level_db
+                peak_bin[slot] = b
+        if n_peaks == 0:
+            f0_out[fr] = np.nan
+            confidence_out[fr] = 0.0
+            prominence_out[fr] = 0.0
+            continue
+        # candidates: every peak divided by 1..MAX_DIVISOR, scored by harmonic summation
+        best_score = -1.0
+        best_f0 = np.nan
+        for i in range(n_peaks):
+            for k in range(1, MAX_DIVISOR + 1):
+                cand = peak_f[i] / k
+                # a tone right at a range end may be estimated a hair outside it
+                if cand < fmin_hz * (1.0 - match_tolerance) or cand > fmax_hz * (1.0 + match_tolerance):
+                    continue
+                score = 0.0
+                for h in range(1, MAX_HARMONICS + 1):
+                    target = h * cand
+                    if target > hi_bin * bin_hz:
+                        break
+                    tol = max(match_tolerance * target, 1.5 * bin_hz)
+                    best_here = 0.0
+                    for j in range(n_peaks):
+                        if abs(peak_f[j] - target) <= tol and peak_db[j] > best_here:
+                            best_here = peak_db[j]
+                    score += best_here / h
+                if score > best_score * (1.0 + 1e-9):
+                    best_score = score
+                    best_f0 = cand
+        # refine: least-squares fit of f_h = h f0 over the matched harmonics
+        num = 0.0
+        den = 0.0
+        lobe_energy = 0.0
+        fundamental_db = 0.0
+        for h in range(1, MAX_HARMONICS + 1):
+            target = h * best_f0
+            if target > hi_bin * bin_hz:
+                break
+            tol = max(match_tolerance * target, 1.5 * bin_hz)
+            jbest = -1
+            for j in range(n_peaks):
+                if abs(peak_f[j] - target) <= tol and (jbest < 0 or peak_db[j] > peak_db[jbest]):
+                    jbest = j
+            if jbest < 0:
+                continue
+            # power-weighted mean of f_h / h: the high harmonics, smeared most by a glide,
+            # do not dominate
+            w = 10.0 ** (peak_db[jbest] / 10.0)
+            num += w * peak_f[jbest] / h
+            den += w
+            if h == 1 or fundamental_db == 0.0:
+                fundamental_db = peak_db[jbest]
+            b0 = peak_bin[jbest]
+            for b in range(max(lo_bin, b0 - lobe_bins), min(hi_bin, b0 + lobe_bins + 1)):
+                lobe_energy += p[b]
+        total = 0.0
+        for b in range(lo_bin, hi_bin):
+            total += p[b]
+        f0_out[fr] = num / den if den > 0.0 else best_f0
+        confidence_out[fr] = lobe_energy / total if total > 0.0 else 0.0
+        prominence_out[fr] = fundamental_db
