@@ -73,6 +73,63 @@ def simulate_command(
             f"delta-dot(-) {max(md['impact_velocity_m_s']['values_in_use']):.3f} m/s")
 
 
+@app.command("analyze")
+def analyze_command(
+    source: Path = typer.Argument(..., help="A squeaklab result (.npz) or a recording (WAV/FLAC/OGG)."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o",
+                                       help="Report folder (default: <source>-report next to it)."),
+    at: List[float] = typer.Option([], "--at", help="Time (s) for zooms and harmonics (repeatable)."),
+    channel: Optional[int] = typer.Option(None, "--channel", help="Audio channel (0-based); default: mix."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing report folder."),
+) -> None:
+    """Report on a simulation or a recorded squeak: report.md, report.html, figures/, summary.json."""
+    from squeaklab.errors import SqueaklabError
+
+    out = out or source.with_name(f"{source.stem}-report")
+    try:
+        kind = _source_kind(source)
+        if kind == "result":
+            from squeaklab.report import analyze_run_report
+            from squeaklab.results import load_result
+
+            run = load_result(source)
+            path = analyze_run_report(run, out, at, overwrite, source=str(source))
+        else:
+            from squeaklab.audio import read_recording
+            from squeaklab.report import analyze_audio_report
+
+            path = analyze_audio_report(read_recording(source, channel), out, at, overwrite)
+    except SqueaklabError as exc:
+        _fail(str(exc))
+    import json
+
+    squeak = json.loads((path / "summary.json").read_text())["squeak"]
+    median = squeak["fundamental_median_Hz"]
+    typer.echo(f"wrote {path}/ (report.html, report.md, summary.json, figures/): squeaks "
+               f"{'yes' if squeak['squeaks'] else 'no'}"
+               + (f", fundamental median {median:.0f} Hz" if median else ""))
+
+
+def _source_kind(source: Path) -> str:
+    """'result' or 'audio', or a one-line error for anything else."""
+    from squeaklab.errors import SqueaklabError
+
+    if not source.is_file():
+        raise SqueaklabError(f"{str(source)!r}: no such file")
+    with source.open("rb") as fh:
+        head = fh.read(4)
+    if not head:
+        raise SqueaklabError(f"{str(source)!r}: is empty")
+    if head.startswith(b"PK") or source.suffix == ".npz":
+        return "result"
+    from squeaklab.audio import is_audio
+
+    if is_audio(source):
+        return "audio"
+    raise SqueaklabError(f"{str(source)!r}: neither a squeaklab result (.npz) nor an audio file "
+                         "(WAV, FLAC, OGG)")
+
+
 def run() -> None:
     """Console-script entry point: user errors never end in a traceback."""
     try:

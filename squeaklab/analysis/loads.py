@@ -1,0 +1,70 @@
+"""Moments, contact stress, edge loading and wear over the gait (seed Fig. 11)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .paths import unit
+
+
+def sliding_envelope(signal, fs: float, window_s: float = 0.005) -> tuple[np.ndarray, np.ndarray]:
+    """Running minimum and maximum over ``window_s`` (centred): the vibration envelope.
+    ``max - min`` is the oscillation range at each instant."""
+    from scipy.ndimage import maximum_filter1d, minimum_filter1d
+
+    size = max(1, int(round(window_s * fs)))
+    x = np.asarray(signal, dtype=float)
+    return minimum_filter1d(x, size, axis=0, mode="nearest"), maximum_filter1d(x, size, axis=0, mode="nearest")
+
+
+def cup_pole(inclination_deg: float, anteversion_deg: float) -> np.ndarray:
+    """Unit vector from the cup centre to its pole (into the dome), pelvis frame.
+
+    Radiographic angles (Murray 1993): the cup's opening axis, pointing out of the cup,
+    makes ``anteversion`` with the coronal plane, and its coronal projection makes
+    ``inclination`` with the body's long axis. The pole is its opposite.
+    """
+    ri, ra = math.radians(inclination_deg), math.radians(anteversion_deg)
+    opening = np.array([-math.cos(ra) * math.sin(ri), math.sin(ra), -math.cos(ra) * math.cos(ri)])
+    return -opening
+
+
+def edge_margin_deg(contact_normal, contact_radius_m, cup_radius_m: float,
+                    inclination_deg: float, anteversion_deg: float, coverage_deg: float) -> np.ndarray:
+    """Angle from the contact patch's outer edge to the liner rim, deg (N,).
+
+    Half the coverage angle minus (angle of n from the pole + patch half-angle a/R_c):
+    at or below 0 the Hertz patch reaches the rim and the joint is edge loading.
+    """
+    pole = cup_pole(inclination_deg, anteversion_deg)
+    n = unit(contact_normal)
+    from_pole = np.degrees(np.arccos(np.clip(n @ pole, -1.0, 1.0)))
+    patch = np.degrees(np.asarray(contact_radius_m) / cup_radius_m)
+    margin = 0.5 * coverage_deg - (from_pole + patch)
+    return np.where(np.linalg.norm(contact_normal, axis=1) > 0, margin, np.nan)
+
+
+def intervals_where(time_s, mask) -> list[tuple[float, float]]:
+    """(start, end) of each run where ``mask`` holds."""
+    m = np.asarray(mask, dtype=bool)
+    if not m.any():
+        return []
+    edges = np.flatnonzero(np.diff(m.astype(np.int8)))
+    starts = np.r_[0, edges + 1][m[np.r_[0, edges + 1]]]
+    ends = np.r_[edges, m.size - 1][m[np.r_[edges, m.size - 1]]]
+    t = np.asarray(time_s)
+    return [(float(t[s]), float(t[e])) for s, e in zip(starts, ends)]
+
+
+def archard_sliding_work(time_s, normal_force_N, sliding_velocity_m_s) -> float:
+    """Wear index: integral of F_n |v_t| dt over the run, J (= N m of sliding)."""
+    power = np.asarray(normal_force_N) * np.linalg.norm(sliding_velocity_m_s, axis=1)
+    return float(np.trapezoid(power, time_s))
+
+
+def ideal_sliding_work(time_s, load_N, angular_velocity_rad_s, head_radius_m: float) -> float:
+    """The same index for the ideal joint: contact along the load, |v_t| = R_b |Omega x n|."""
+    n = unit(load_N)
+    speed = head_radius_m * np.linalg.norm(np.cross(angular_velocity_rad_s, n), axis=1)
+    return float(np.trapezoid(np.linalg.norm(load_N, axis=1) * speed, time_s))

@@ -1,0 +1,61 @@
+"""Reading recordings (WAV, FLAC, OGG through soundfile), strictly."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import SqueaklabError
+
+MIN_SAMPLE_RATE_HZ = 16_000      # an 8 kHz squeak needs at least this
+SILENCE_RMS = 1e-6               # full scale = 1
+
+
+class AudioFileError(SqueaklabError, ValueError):
+    """An audio file that cannot be analysed."""
+
+
+@dataclass
+class Recording:
+    signal: np.ndarray            # mono, full scale = 1
+    sample_rate_Hz: float
+    path: str
+    channels: int
+    clipped_fraction: float       # samples at or beyond 0.999 of full scale
+
+
+def is_audio(path: str | Path) -> bool:
+    import soundfile
+
+    try:
+        soundfile.info(str(path))
+        return True
+    except Exception:  # soundfile raises several types for "not audio"
+        return False
+
+
+def read_recording(path: str | Path, channel: int | None = None) -> Recording:
+    """Mono signal of an audio file: one ``channel`` (0-based) or the mix of all."""
+    import soundfile
+
+    where = f"{str(path)!r}"
+    try:
+        data, fs = soundfile.read(str(path), dtype="float64", always_2d=True)
+    except Exception as exc:
+        raise AudioFileError(f"{where}: not a readable audio file ({type(exc).__name__})") from None
+    if fs < MIN_SAMPLE_RATE_HZ:
+        raise AudioFileError(f"{where}: sample rate {fs} Hz is below {MIN_SAMPLE_RATE_HZ} Hz "
+                             "and cannot hold an 8 kHz squeak")
+    if data.size == 0:
+        raise AudioFileError(f"{where}: holds no samples")
+    if not np.all(np.isfinite(data)):
+        raise AudioFileError(f"{where}: holds NaN or infinite samples")
+    if channel is not None and not 0 <= channel < data.shape[1]:
+        raise AudioFileError(f"--channel {channel}: the file has {data.shape[1]} channel(s), "
+                             f"0 to {data.shape[1] - 1}")
+    clipped = float(np.mean(np.abs(data) >= 0.999))
+    signal = data[:, channel] if channel is not None else data.mean(axis=1)
+    if np.sqrt(np.mean(signal**2)) < SILENCE_RMS:
+        raise AudioFileError(f"{where}: is silent (RMS below {SILENCE_RMS:g} of full scale)")
+    return Recording(signal, float(fs), str(path), data.shape[1], clipped)
