@@ -43,11 +43,17 @@ class RunAnalysis:
     series: dict = field(default_factory=dict)
 
 
+# The squeak verdict's level threshold, by the unit of the signal: 1 m/s^2 RMS of head
+# acceleration, and -60 dB re full scale for a recording.
+MIN_LEVEL_BY_UNIT = {"m/s²": 1.0, "FS": 1e-3}
+
+
 def analyse_sound(signal, fs: float, at_s: list[float], unit: str, t0: float = 0.0) -> SoundAnalysis:
     track = track_f0(signal, fs, F0_MIN_HZ, min(F0_MAX_HZ, 0.45 * fs))
+    verdict = squeak_verdict(signal, track, min_level=MIN_LEVEL_BY_UNIT[unit])
+    # frame times index the signal until here; from now on they are run times
     track.time_s = track.time_s + t0
-    verdict = squeak_verdict(signal, track)
-    verdict.intervals_s = [(a, b) for a, b in verdict.intervals_s]
+    verdict.intervals_s = [(a + t0, b + t0) for a, b in verdict.intervals_s]
     spec = spectrogram(signal, fs, t0=t0)
     time = t0 + np.arange(len(signal)) / fs
     harmonics = [harmonic_analysis(time, signal, at, window_s=0.02, fmax=0.45 * fs) for at in at_s]

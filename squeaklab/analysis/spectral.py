@@ -45,7 +45,8 @@ def spectrogram(signal, fs: float, window_s: float = 0.02, overlap: float = 0.75
     x = np.asarray(signal, dtype=float)
     n = max(16, int(round(window_s * fs)))
     hop = max(1, int(round(n * (1.0 - overlap))))
-    stft = ShortTimeFFT(hann(n, sym=False), hop=hop, fs=fs, scale_to="psd")
+    # onesided2X: the one-sided PSD carries the power of the negative frequencies too
+    stft = ShortTimeFFT(hann(n, sym=False), hop=hop, fs=fs, fft_mode="onesided2X", scale_to="psd")
     psd = stft.spectrogram(x - x.mean())
     lo, hi = stft.lower_border_end[1], stft.upper_border_begin(x.size)[1]
     psd = psd[:, lo:hi] if hi > lo else psd
@@ -59,8 +60,12 @@ def highpass(signal, fs: float, cutoff_Hz: float = GAIT_HIGHPASS_HZ, axis: int =
     """Zero-phase 4th-order Butterworth high-pass (removes the gait motion)."""
     from scipy.signal import butter, sosfiltfilt
 
+    x = np.asarray(signal, dtype=float)
     sos = butter(4, cutoff_Hz, btype="highpass", fs=fs, output="sos")
-    return sosfiltfilt(sos, np.asarray(signal, dtype=float), axis=axis)
+    # pad by three cutoff periods (odd extension): the default few dozen samples leave an
+    # edge transient that takes tens of ms to decay
+    padlen = min(x.shape[axis] - 1, int(3 * fs / cutoff_Hz))
+    return sosfiltfilt(sos, x, axis=axis, padlen=padlen)
 
 
 def principal_axis(vectors) -> np.ndarray:
