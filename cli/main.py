@@ -34,6 +34,7 @@ def simulate_command(
     out: Path = typer.Option(DEFAULT_RUN, "--out", "-o", help="Result file (.npz) to write."),
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing --out."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress or summary."),
+    wav: bool = typer.Option(False, "--wav", help="Also write the listening WAV into audio_out/."),
 ) -> None:
     """Integrate the head-in-cup model over the configured gait cycles."""
     from squeaklab.config import resolve_config
@@ -47,6 +48,10 @@ def simulate_command(
         cfg = resolve_config(config, set_)
         gait_from_config(cfg["gait"])           # a bad gait file fails before any compile
         check_output_path(out, overwrite)
+        if wav:
+            from squeaklab.listen import check_wav_target, default_wav_path
+
+            check_wav_target(default_wav_path(out), overwrite)
     except SqueaklabError as exc:
         _fail(str(exc))
 
@@ -71,6 +76,53 @@ def simulate_command(
             f"{md['wall_time_s']:.2f} s; max penetration {1e6 * pen.max():.3f} um, "
             f"max normal force {result.normal_force_N.max():.0f} N, first impact "
             f"delta-dot(-) {max(md['impact_velocity_m_s']['values_in_use']):.3f} m/s")
+    if wav:
+        _write_listening(result, path, None, overwrite=overwrite, quiet=quiet)
+
+
+def _write_listening(run, source: Path, out: Optional[Path], *, axis="principal", repeat=1,
+                     rate=48_000, gain=None, subtype="PCM_24", overwrite=False, quiet=False) -> None:
+    from squeaklab.errors import SqueaklabError
+    from squeaklab.listen import default_wav_path, listening_signal, write_wav
+
+    try:
+        target = out or default_wav_path(source)
+        listening = listening_signal(run, axis=axis, repeat=repeat, rate=rate,
+                                     gain_m_s2_per_full_scale=gain, source=str(source))
+        wav_path, sidecar = write_wav(listening, target, subtype=subtype, overwrite=overwrite)
+    except SqueaklabError as exc:
+        _fail(str(exc))
+    if listening.clipped_samples:
+        typer.echo(f"warning: {listening.clipped_samples} samples clipped at the fixed gain "
+                   f"{listening.gain_m_s2_per_full_scale:g} m/s² per full scale", err=True)
+    if not quiet:
+        seconds = listening.samples.size / listening.sample_rate_Hz
+        typer.echo(f"wrote {wav_path} ({seconds:.2f} s, {listening.sample_rate_Hz} Hz, {subtype}; "
+                   f"full scale = {listening.gain_m_s2_per_full_scale:.4g} m/s²) and {sidecar.name}")
+
+
+@app.command("listen")
+def listen_command(
+    run_path: Path = typer.Argument(..., metavar="RUN.npz", help="A squeaklab result."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="WAV file (default: audio_out/<run>.wav)."),
+    repeat: int = typer.Option(1, "--repeat", help="Play the run this many times back to back."),
+    axis: str = typer.Option("principal", "--axis", help="x, y, z or principal (largest vibration)."),
+    rate: int = typer.Option(48_000, "--rate", help="48000 or 44100 Hz."),
+    gain: Optional[float] = typer.Option(None, "--gain", help="Fixed scale, m/s² per full scale "
+                                         "(default: peak at -1 dBFS)."),
+    pcm16: bool = typer.Option(False, "--pcm16", help="16-bit with TPDF dither (default 24-bit)."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing WAV."),
+) -> None:
+    """Write a WAV of the head vibration (and a JSON sidecar with the scale) to listen to."""
+    from squeaklab.errors import SqueaklabError
+    from squeaklab.results import load_result
+
+    try:
+        run = load_result(run_path)
+    except SqueaklabError as exc:
+        _fail(str(exc))
+    _write_listening(run, run_path, out, axis=axis, repeat=repeat, rate=rate, gain=gain,
+                     subtype="PCM_16" if pcm16 else "PCM_24", overwrite=overwrite)
 
 
 @app.command("analyze")
@@ -108,6 +160,38 @@ def analyze_command(
     typer.echo(f"wrote {path}/ (report.html, report.md, summary.json, figures/): squeaks "
                f"{'yes' if squeak['squeaks'] else 'no'}"
                + (f", fundamental median {median:.0f} Hz" if median else ""))
+
+
+@app.command("compare")
+def compare_command(
+    runs: List[Path] = typer.Argument(None, metavar="[RUN.npz ...]", help="squeaklab results."),
+    recording: List[Path] = typer.Option([], "--recording", "-r", help="A recorded squeak (repeatable)."),
+    channel: Optional[int] = typer.Option(None, "--channel", help="Recording channel (0-based); default: mix."),
+    start: Optional[float] = typer.Option(None, "--start", help="Start of the squeak in the recordings, s."),
+    end: Optional[float] = typer.Option(None, "--end", help="End of the squeak in the recordings, s."),
+    out: Path = typer.Option(Path("squeaklab-compare"), "--out", "-o", help="Output folder."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing output folder."),
+) -> None:
+    """Predicted squeak f0 of runs beside recordings and published measurements."""
+    from squeaklab.compare import compare, f0_of_recording, f0_of_run, sentences, write_comparison
+    from squeaklab.errors import SqueaklabError
+    from squeaklab.report import check_report_dir
+
+    try:
+        if not runs and not recording:
+            raise SqueaklabError("compare: give at least one run (RUN.npz) or --recording FILE")
+        check_report_dir(out, overwrite)
+        from squeaklab.audio import read_recording
+        from squeaklab.results import load_result
+
+        sets = [f0_of_run(load_result(p), p.stem) for p in runs or []]
+        sets += [f0_of_recording(read_recording(p, channel), p.name, start, end) for p in recording]
+        path = write_comparison(sets, out, overwrite)
+    except SqueaklabError as exc:
+        _fail(str(exc))
+    for line in sentences(compare(sets)):
+        typer.echo(line)
+    typer.echo(f"wrote {path}/ (compare.png, compare.md, compare.json)")
 
 
 def _source_kind(source: Path) -> str:

@@ -120,7 +120,8 @@ def stick_slip(a):
     plt = _plt()
     r = a.run
     colors = {"stick": "tab:red", "slip": "tab:green", "stick-slip": "tab:orange"}
-    fig, ax = plt.subplots(figsize=(9, 3.8))
+    fig, (ax, share) = plt.subplots(2, 1, figsize=(9, 5.6), sharex=True,
+                                    gridspec_kw={"height_ratios": [2, 1]})
     ax.semilogy(r.time_s, np.maximum(a.series["speed"], 1e-9), lw=0.3, color="k", label="|v_t|")
     v0 = a.numbers["stick_slip"]["v0_m_s"]
     ax.axhline(v0, color="tab:red", ls="--", label=f"v0 = {v0:g} m/s (stick below)")
@@ -129,8 +130,14 @@ def stick_slip(a):
         ax.axvspan(p.start_s, p.end_s, color=colors[p.label], alpha=0.15,
                    label=None if p.label in seen else p.label)
         seen.add(p.label)
-    ax.set_xlabel("time (s)")
     ax.set_ylabel("sliding speed (m/s)")
+    fs = a.run.metadata["sample_rate_Hz"]
+    window = max(1, int(0.01 * fs))
+    stuck = np.convolve(a.series["speed"] < v0, np.ones(window) / window, mode="same")
+    share.plot(r.time_s, 100 * stuck, color="tab:red", lw=1)
+    share.set_ylim(0, 100)
+    share.set_ylabel("sticking, % of 10 ms")
+    share.set_xlabel("time (s)")
     f = a.numbers["stick_slip"]["fractions"]
     ax.set_title("Stick and slip phases: " + ", ".join(f"{k} {100 * v:.0f} %" for k, v in f.items()))
     ax.legend(loc="lower right", ncol=4)
