@@ -187,7 +187,7 @@ def figure(sets: list[F0Set], table: dict):
     for s in sets:
         color = "tab:blue" if s.kind == "run" else "tab:purple"
         if s.f0_Hz.size:
-            parts = ax.violinplot([s.f0_Hz], positions=[y], vert=False, widths=0.8, showmedians=True)
+            parts = ax.violinplot([s.f0_Hz], positions=[y], orientation="horizontal", widths=0.8, showmedians=True)
             for body in parts["bodies"]:
                 body.set_facecolor(color)
             tracks.plot(s.time_s, s.f0_Hz, ".", ms=2, color=color, label=s.label)
