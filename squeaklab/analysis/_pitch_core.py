@@ -8,12 +8,23 @@ import numpy as np
 from ..core import _cache
 
 _cache.configure()
-from ..core.jit import kernel  # noqa: E402
+from ..core.jit import inline_kernel, kernel  # noqa: E402
 
 MAX_PEAKS = 24
 MAX_DIVISOR = 8
 MAX_HARMONICS = 12
 DB_PER_NEPER_POWER = 10.0 / math.log(10.0)
+
+
+@inline_kernel
+def _strongest_match(peak_f, peak_db, n_peaks, target_hz, bin_hz, match_tolerance):
+    """Index of the strongest peak within tolerance of ``target_hz``, or -1."""
+    tol = max(match_tolerance * target_hz, 1.5 * bin_hz)
+    best = -1
+    for j in range(n_peaks):
+        if abs(peak_f[j] - target_hz) <= tol and (best < 0 or peak_db[j] > peak_db[best]):
+            best = j
+    return best
 
 
 @kernel
@@ -76,15 +87,11 @@ def analyse_frames(power, bin_hz, fmin_hz, fmax_hz, prominence_db, match_toleran
                     continue
                 score = 0.0
                 for h in range(1, MAX_HARMONICS + 1):
-                    target = h * cand
-                    if target > hi_bin * bin_hz:
+                    if h * cand > hi_bin * bin_hz:
                         break
-                    tol = max(match_tolerance * target, 1.5 * bin_hz)
-                    best_here = 0.0
-                    for j in range(n_peaks):
-                        if abs(peak_f[j] - target) <= tol and peak_db[j] > best_here:
-                            best_here = peak_db[j]
-                    score += best_here / h
+                    j = _strongest_match(peak_f, peak_db, n_peaks, h * cand, bin_hz, match_tolerance)
+                    if j >= 0:
+                        score += peak_db[j] / h
                 if score > best_score * (1.0 + 1e-9):
                     best_score = score
                     best_f0 = cand
@@ -94,14 +101,9 @@ def analyse_frames(power, bin_hz, fmin_hz, fmax_hz, prominence_db, match_toleran
         lobe_energy = 0.0
         fundamental_db = 0.0
         for h in range(1, MAX_HARMONICS + 1):
-            target = h * best_f0
-            if target > hi_bin * bin_hz:
+            if h * best_f0 > hi_bin * bin_hz:
                 break
-            tol = max(match_tolerance * target, 1.5 * bin_hz)
-            jbest = -1
-            for j in range(n_peaks):
-                if abs(peak_f[j] - target) <= tol and (jbest < 0 or peak_db[j] > peak_db[jbest]):
-                    jbest = j
+            jbest = _strongest_match(peak_f, peak_db, n_peaks, h * best_f0, bin_hz, match_tolerance)
             if jbest < 0:
                 continue
             # power-weighted mean of f_h / h: the high harmonics, smeared most by a glide,

@@ -18,6 +18,14 @@ def _plt():
     return plt
 
 
+def _cup_plane(ax, legend_loc="best"):
+    """x-y projection of the cup, as the seed's Figs. 5-6: equal scales, mm."""
+    ax.set_xlabel("x, lateral → medial (mm)")
+    ax.set_ylabel("y, posterior → anterior (mm)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(loc=legend_loc)
+
+
 def gait_inputs(a):
     plt = _plt()
     r = a.run
@@ -53,10 +61,7 @@ def sliding_track(a):
     ax[0].plot(s["track"][st:, 0] * MM, s["track"][st:, 1] * MM, lw=1.5, color="tab:blue",
                label="sliding track of the heel-strike head point")
     ax[0].plot(*(s["track"][st, :2] * MM), "ks", ms=7, label="heel strike")
-    ax[0].set_xlabel("x, lateral → medial (mm)")
-    ax[0].set_ylabel("y, posterior → anterior (mm)")
-    ax[0].set_aspect("equal", adjustable="datalim")
-    ax[0].legend(loc="best")
+    _cup_plane(ax[0])
     ax[0].set_title("Sliding track vs contact path, x–y projection")
     t = a.run.time_s[st:]
     L = s["lengths"]
@@ -84,10 +89,7 @@ def contact_paths(a):
         x.plot(s["ideal"][st:, 0] * MM, s["ideal"][st:, 1] * MM, "--", color="tab:red", lw=2,
                label="ideal joint (along the load)")
         x.plot(*(s["ideal"][st, :2] * MM), "r^", ms=8)
-        x.set_xlabel("x, lateral → medial (mm)")
-        x.set_aspect("equal", adjustable="datalim")
-        x.legend(loc="best")
-    ax[0].set_ylabel("y, posterior → anterior (mm)")
+        _cup_plane(x)
     p = a.numbers["paths"]
     fig.suptitle(f"Contact point on the cup: ideal vs dynamic (mean {p['angle_from_ideal_deg']['mean']:.2f}°, "
                  f"max {p['angle_from_ideal_deg']['max']:.2f}° apart)")
