@@ -46,7 +46,7 @@ def simulate_command(
 
     try:
         cfg = resolve_config(config, set_)
-        gait_from_config(cfg["gait"])           # a bad gait file fails before any compile
+        gait = gait_from_config(cfg["gait"])    # a bad gait file fails before any compile
         check_output_path(out, overwrite)
         if wav:
             from squeaklab.listen import check_wav_target, default_wav_path
@@ -59,7 +59,7 @@ def simulate_command(
 
     progress = None if quiet else ProgressLine("simulate")
     try:
-        result = simulate(cfg, progress=progress)
+        result = simulate(cfg, gait=gait, progress=progress)
     except IntegrationError as exc:
         path = exc.result.save(out, overwrite=overwrite)
         typer.echo(f"error: {exc}; the samples computed so far are in {path}", err=True)
