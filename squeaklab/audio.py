@@ -35,11 +35,24 @@ def is_audio(path: str | Path) -> bool:
         return False
 
 
+def _truncated_riff(path: Path) -> bool:
+    """A WAV whose RIFF header declares more bytes than the file holds (libsndfile would
+    quietly read what is there)."""
+    with open(path, "rb") as fh:
+        head = fh.read(12)
+    if len(head) < 12 or head[:4] != b"RIFF" or head[8:12] != b"WAVE":
+        return False
+    declared = int.from_bytes(head[4:8], "little") + 8
+    return Path(path).stat().st_size < declared
+
+
 def read_recording(path: str | Path, channel: int | None = None) -> Recording:
     """Mono signal of an audio file: one ``channel`` (0-based) or the mix of all."""
     import soundfile
 
     where = f"{str(path)!r}"
+    if Path(path).is_file() and _truncated_riff(Path(path)):
+        raise AudioFileError(f"{where}: truncated (the WAV header declares more data than the file holds)")
     try:
         data, fs = soundfile.read(str(path), dtype="float64", always_2d=True)
     except Exception as exc:

@@ -210,9 +210,10 @@ def analyze_run_report(run, out: Path, at_s: list[float] | None = None, overwrit
     ]
     figures = {
         "gait_inputs": (F.gait_inputs(a), "Gait inputs: load in the cup frame, angles, head angular velocity (seed Fig. 4)"),
-        "spectrogram": (F.spectrogram_f0(a.sound, "Head vibration"), "Spectrogram of the head vibration with the f0 track and its harmonics"),
+        "spectrogram": (F.spectrogram_f0(a.sound, "Head vibration"), "Spectrogram of the head vibration along its principal axis, with the f0 track and its harmonics"),
+        "spectrogram_axes": (F.axis_spectrograms(a), "Spectrograms of the head acceleration along x, y and z"),
         "sliding_track": (F.sliding_track(a), "Sliding track of a head point vs contact point path, and sliding distances (seed Fig. 5)"),
-        "contact_paths": (F.contact_paths(a), "Contact point path: ideal joint vs dynamic model (seed Fig. 6)"),
+        "contact_paths": (F.contact_paths(a), "Contact point path on the cup, ideal joint vs dynamic model (seed Fig. 6), and on the head"),
         "trajectory": (F.trajectory(a), "Head centre trajectory in three planes, with zooms (seed Fig. 8)"),
         "stick_slip": (F.stick_slip(a), "Stick, slip and stick-slip phases (seed Fig. 9)"),
         "penetration": (F.penetration(a), "Penetration depth, zoom and spectrum (seed Fig. 10)"),

@@ -156,11 +156,19 @@ def test_simulate_wav_option(tmp_path, monkeypatch):
     assert (tmp_path / "audio_out" / "short.wav").is_file()
 
 
+def _truncated_wav(path):
+    soundfile.write(path, 0.3 * np.sin(np.arange(48000) / 5.0), 48000, subtype="PCM_24")
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+    return path
+
+
 @pytest.mark.parametrize("make, args, fragment", [
     (lambda p: (p / "t.txt").write_text("no audio") or p / "t.txt", [], "not a readable audio file"),
     (lambda p: soundfile.write(p / "n.wav", np.r_[np.zeros(100), np.nan, np.zeros(30000)], 48000,
                                subtype="FLOAT") or p / "n.wav", [], "NaN or infinite"),
     (lambda p: soundfile.write(p / "l.wav", 0.1 * np.ones(8000), 8000) or p / "l.wav", [], "below 16000 Hz"),
+    (lambda p: _truncated_wav(p / "cut.wav"), [], "truncated"),
     (lambda p: soundfile.write(p / "s.wav", np.zeros(48000), 48000) or p / "s.wav", [], "is silent"),
     (lambda p: soundfile.write(p / "e.wav", 0.1 * np.ones(48000), 48000) or p / "e.wav",
      ["--start", "2.0"], "--start 2.0: outside the recording"),

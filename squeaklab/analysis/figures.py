@@ -81,8 +81,16 @@ def contact_paths(a):
     plt = _plt()
     s = a.series
     st = s["start"]
-    fig, ax = plt.subplots(1, 2, figsize=(11, 4.8))
-    for x, (data, label) in zip(ax, ((s["gait_scale"], "gait scale (< 50 Hz)"),
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.8))
+    head = s["on_head"][st:] * MM
+    ax[2].plot(head[:, 0], head[:, 1], lw=0.4, color="tab:green", label="contact point on the head")
+    ax[2].plot(head[0, 0], head[0, 1], "ks", ms=7, label="heel strike")
+    ax[2].set_xlabel("x, femur frame (mm)")
+    ax[2].set_ylabel("y, femur frame (mm)")
+    ax[2].set_aspect("equal", adjustable="datalim")
+    ax[2].legend(loc="best")
+    ax[2].set_title("On the head (turns with the femur)")
+    for x, (data, label) in zip(ax[:2], ((s["gait_scale"], "gait scale (< 50 Hz)"),
                                      (s["contact"], "with the vibration"))):
         x.plot(data[st:, 0] * MM, data[st:, 1] * MM, lw=0.4 if "vibration" in label else 1.5,
                color="tab:blue", label=f"dynamic model, {label}")
@@ -204,6 +212,24 @@ def moments_stress(a):
     ax[2].set_xlabel("time (s)")
     ax[2].legend(loc="upper right")
     fig.suptitle("Moments, contact stress and edge loading")
+    fig.tight_layout()
+    return fig
+
+
+def axis_spectrograms(a):
+    plt = _plt()
+    fig, ax = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
+    for i, (x, s) in enumerate(zip(ax, a.series["axis_spectrograms"])):
+        keep = s.frequency_Hz <= 20000.0
+        mesh = x.pcolormesh(s.time_s, s.frequency_Hz[keep] / 1e3, s.power_dB[keep], shading="auto",
+                            cmap="magma", rasterized=True)
+        fig.colorbar(mesh, ax=x).set_label("PSD (dB re 1 (m/s²)²/Hz)")
+        x.set_ylabel(f"{'xyz'[i]}: frequency (kHz)")
+        x.grid(False)
+    ax[-1].set_xlabel("time (s)")
+    s = a.series["axis_spectrograms"][0]
+    ax[0].set_title(f"Head acceleration per axis (high-passed at 150 Hz) — Hann {1e3 * s.window_s:.0f} ms, "
+                    f"Δf = {s.resolution_Hz:.0f} Hz, {100 * s.overlap:.0f} % overlap, {s.dynamic_range_dB:.0f} dB range")
     fig.tight_layout()
     return fig
 

@@ -164,7 +164,9 @@ def analyse_run(run, at_s: list[float]) -> RunAnalysis:
                  "ideal_joint_J_per_cycle": wear_ideal,
                  "ratio_to_ideal": wear / wear_ideal if wear_ideal > 0 else math.nan},
     }
-    series = {"contact": contact, "ideal": ideal, "gait_scale": gait_scale, "track": track,
+    acc_hp = highpass(run.acceleration_m_s2, fs, axis=0)
+    axis_spectrograms = [spectrogram(acc_hp[:, i], fs, t0=float(t[0])) for i in range(3)]
+    series = {"axis_spectrograms": axis_spectrograms, "contact": contact, "ideal": ideal, "gait_scale": gait_scale, "track": track,
               "on_head": on_head, "lengths": lengths, "start": start, "margin": margin,
               "moment_envelope": (moment_lo, moment_hi),
               "pressure_envelope": (pressure_lo, pressure_hi), "speed": speed,
