@@ -200,7 +200,8 @@ def simulate(config: Mapping | str | None = None, *, overrides=None, gait: Gait 
     ev = L.OUT_EV
 
     def cols(start, width=3):
-        return np.ascontiguousarray(out[:, start:start + width] if width > 1 else out[:, start])
+        block = out[:, start:start + width] if width > 1 else out[:, start]
+        return np.ascontiguousarray(block)   # a copy: the sample table is freed on return
 
     arrays = {
         "time_s": time_s,
@@ -221,7 +222,6 @@ def simulate(config: Mapping | str | None = None, *, overrides=None, gait: Gait 
         "impact_velocity_m_s": cols(L.OUT_IMPACT_VELOCITY, 1),
         "gait_angles_deg": gait.angles(time_s),
     }
-    del out
     impact_values = np.unique(arrays["impact_velocity_m_s"])
     metadata = {
         "squeaklab_version": __version__,

@@ -1,6 +1,5 @@
 """Listening WAVs and the comparison with measured squeaks."""
 import json
-import os
 
 import numpy as np
 import pytest

@@ -57,7 +57,7 @@ def sliding_track(a):
     ax[0].plot(s["contact"][st:, 0] * MM, s["contact"][st:, 1] * MM, lw=0.3, alpha=0.5,
                color="tab:red", label="contact point path (dynamic)")
     ax[0].plot(s["gait_scale"][st:, 0] * MM, s["gait_scale"][st:, 1] * MM, lw=1.5,
-               color="darkred", label=f"contact path, gait scale (< 50 Hz)")
+               color="darkred", label="contact path, gait scale (< 50 Hz)")
     ax[0].plot(s["track"][st:, 0] * MM, s["track"][st:, 1] * MM, lw=1.5, color="tab:blue",
                label="sliding track of the heel-strike head point")
     ax[0].plot(*(s["track"][st, :2] * MM), "ks", ms=7, label="heel strike")
