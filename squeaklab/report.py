@@ -243,7 +243,8 @@ def analyze_audio_report(recording, out: Path, at_s: list[float] | None = None,
         levels = np.where(sound.track.voiced, frame_levels(sound.signal, sound.track), 0.0)
         t_loud = float(np.clip(sound.track.time_s[int(np.argmax(levels))], 0.011, duration - 0.011))
         time = np.arange(sound.signal.size) / recording.sample_rate_Hz
-        sound.harmonics = [harmonic_analysis(time, sound.signal, t_loud, fmax=0.45 * recording.sample_rate_Hz)]
+        sound.harmonics = [harmonic_analysis(time, sound.signal, t_loud, fmin=300.0,
+                                             fmax=min(8000.0, 0.45 * recording.sample_rate_Hz))]
     v = sound.verdict
     summary = {"recording": {"path": recording.path, "sample_rate_Hz": recording.sample_rate_Hz,
                              "channels": recording.channels, "duration_s": duration,

@@ -41,3 +41,12 @@ def test_bad_arguments_are_refused():
 
     with pytest.raises(SqueaklabError, match="fmin"):
         track_f0(np.zeros(1000), 16000, 300, 9000)
+
+
+def test_a_tone_above_the_band_is_not_tracked_by_its_subharmonics():
+    """The normal contact mode (~30 kHz in a 200 kHz run) has sub-harmonics inside
+    300-8000 Hz; a candidate needs a peak at its first or second harmonic."""
+    fs = 200000
+    t = np.arange(fs // 2) / fs
+    track = track_f0(np.sin(2 * np.pi * 32900.0 * t), fs, 300.0, 8000.0)
+    assert not track.voiced.any()

@@ -86,13 +86,15 @@ def analyse_frames(power, bin_hz, fmin_hz, fmax_hz, prominence_db, match_toleran
                 if cand < fmin_hz * (1.0 - match_tolerance) or cand > fmax_hz * (1.0 + match_tolerance):
                     continue
                 score = 0.0
+                grounded = False   # a peak at h = 1 or 2: not a sub-harmonic of something above
                 for h in range(1, MAX_HARMONICS + 1):
                     if h * cand > hi_bin * bin_hz:
                         break
                     j = _strongest_match(peak_f, peak_db, n_peaks, h * cand, bin_hz, match_tolerance)
                     if j >= 0:
                         score += peak_db[j] / h
-                if score > best_score * (1.0 + 1e-9):
+                        grounded = grounded or h <= 2
+                if grounded and score > best_score * (1.0 + 1e-9):
                     best_score = score
                     best_f0 = cand
         # refine: least-squares fit of f_h = h f0 over the matched harmonics

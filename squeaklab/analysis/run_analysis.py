@@ -56,7 +56,10 @@ def analyse_sound(signal, fs: float, at_s: list[float], unit: str, t0: float = 0
     verdict.intervals_s = [(a + t0, b + t0) for a, b in verdict.intervals_s]
     spec = spectrogram(signal, fs, t0=t0)
     time = t0 + np.arange(len(signal)) / fs
-    harmonics = [harmonic_analysis(time, signal, at, window_s=0.02, fmax=0.45 * fs) for at in at_s]
+    # harmonics of the squeak: its fundamental is searched in the tracker's band (the normal
+    # contact mode near 30 kHz is no squeak fundamental)
+    harmonics = [harmonic_analysis(time, signal, at, window_s=0.02, fmin=F0_MIN_HZ,
+                                   fmax=min(F0_MAX_HZ, 0.45 * fs)) for at in at_s]
     return SoundAnalysis(np.asarray(signal), fs, t0, unit, spec, track, verdict, harmonics)
 
 
