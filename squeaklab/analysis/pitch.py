@@ -7,7 +7,8 @@ at 48 kHz an 8 kHz period is 6 samples. We work in the frequency domain instead:
 2. spectral peaks more than ``prominence_db`` above the frame's median power (the noise
    floor), each refined by a parabola through its log power (sub-bin frequency);
 3. f0 candidates = every peak frequency / 1..8 within [fmin, fmax], scored by harmonic
-   summation (prominence of the peak matching each harmonic h, weighted 1/h): the true
+   summation (prominence of the peak matching each harmonic h, weighted 1/h; a candidate
+   needs a peak at h = 1 or 2, so a tone above the band is no fundamental): the true
    fundamental beats its sub-octaves (they collect half the harmonics at half the
    weight) and its octave (it misses the odd harmonics);
 4. f0 = least-squares fit f_h = h f0 over the matched harmonic peaks, power-weighted.
