@@ -36,8 +36,7 @@ class F0Set:
         return float(np.median(self.f0_Hz)) if self.f0_Hz.size else float("nan")
 
 
-def _sounding_f0(sound) -> tuple[np.ndarray, np.ndarray]:
-    v, tr = sound.verdict, sound.track
+def _sounding_f0(tr, v) -> tuple[np.ndarray, np.ndarray]:
     mask = np.zeros(tr.time_s.size, dtype=bool)
     for a, b in v.intervals_s:
         mask |= (tr.time_s >= a) & (tr.time_s <= b)
@@ -46,19 +45,19 @@ def _sounding_f0(sound) -> tuple[np.ndarray, np.ndarray]:
 
 
 def f0_of_run(run, label: str) -> F0Set:
-    from .analysis.run_analysis import analyse_sound
+    from .analysis.run_analysis import squeak_track
     from .analysis.spectral import vibration_signal
 
     fs = run.metadata["sample_rate_Hz"]
     signal, _ = vibration_signal(run.acceleration_m_s2, fs)
-    sound = analyse_sound(signal, fs, [], "m/s²", t0=float(run.time_s[0]))
-    t, f0 = _sounding_f0(sound)
-    return F0Set(label, "run", t, f0, sound.verdict.squeaks)
+    track, verdict = squeak_track(signal, fs, "m/s²", t0=float(run.time_s[0]))
+    t, f0 = _sounding_f0(track, verdict)
+    return F0Set(label, "run", t, f0, verdict.squeaks)
 
 
 def f0_of_recording(recording, label: str, start_s: float | None = None,
                     end_s: float | None = None) -> F0Set:
-    from .analysis.run_analysis import analyse_sound
+    from .analysis.run_analysis import squeak_track
 
     fs = recording.sample_rate_Hz
     duration = recording.signal.size / fs
@@ -70,11 +69,11 @@ def f0_of_recording(recording, label: str, start_s: float | None = None,
         raise SqueaklabError(f"--end {end_s}: must be after --start and within the recording "
                              f"({start:.3f} to {duration:.3f} s)")
     piece = recording.signal[int(round(start * fs)):int(round(end * fs))]
-    sound = analyse_sound(piece, fs, [], "FS", t0=start)
-    t, f0 = _sounding_f0(sound)
+    track, verdict = squeak_track(piece, fs, "FS", t0=start)
+    t, f0 = _sounding_f0(track, verdict)
     note = (f"{100 * recording.clipped_fraction:.2f} % of samples clipped"
             if recording.clipped_fraction else "")
-    return F0Set(label, "recording", t, f0, sound.verdict.squeaks, note)
+    return F0Set(label, "recording", t, f0, verdict.squeaks, note)
 
 
 def histogram(f0_Hz: np.ndarray) -> np.ndarray:

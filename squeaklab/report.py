@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import OutputError, SqueaklabError
+from .results import check_parent_writable
 
 DEFAULT_AT_S = 0.5
 
@@ -33,18 +34,11 @@ def _json_clean(value):
 
 
 def check_report_dir(out: Path, overwrite: bool) -> Path:
+    """An output folder: not a file, and see ``results.check_parent_writable``."""
     out = Path(out)
-    if out.exists() and not overwrite:
-        raise OutputError(f"--out {str(out)!r}: exists; pass --overwrite to replace it")
+    check_parent_writable(out, overwrite)
     if out.exists() and not out.is_dir():
         raise OutputError(f"--out {str(out)!r}: is a file, not a report folder")
-    parent = out.parent if str(out.parent) else Path(".")
-    if not parent.is_dir():
-        raise OutputError(f"--out {str(out)!r}: directory {str(parent)!r} does not exist")
-    try:
-        tempfile.TemporaryFile(dir=parent).close()
-    except OSError:
-        raise OutputError(f"--out {str(out)!r}: directory {str(parent)!r} is not writable") from None
     return out
 
 

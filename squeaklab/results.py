@@ -63,22 +63,27 @@ def _umask() -> int:
     return mask
 
 
-def check_output_path(path: str | Path, overwrite: bool) -> Path:
-    """Refuse an existing file unless ``overwrite``, and a directory we cannot write to."""
-    path = Path(path)
-    if path.is_dir():
-        raise OutputError(f"--out {str(path)!r}: is a directory; give a file name")
+def check_parent_writable(path: Path, overwrite: bool) -> Path:
+    """Refuse an existing ``path`` unless ``overwrite``, and a parent directory that is
+    missing or not writable (files and report folders alike)."""
     if path.exists() and not overwrite:
         raise OutputError(f"--out {str(path)!r}: exists; pass --overwrite to replace it")
     parent = path.parent if str(path.parent) else Path(".")
     if not parent.is_dir():
         raise OutputError(f"--out {str(path)!r}: directory {str(parent)!r} does not exist")
     try:
-        probe = tempfile.TemporaryFile(dir=parent)
+        tempfile.TemporaryFile(dir=parent).close()
     except OSError:
         raise OutputError(f"--out {str(path)!r}: directory {str(parent)!r} is not writable") from None
-    probe.close()
     return path
+
+
+def check_output_path(path: str | Path, overwrite: bool) -> Path:
+    """An output file: not a directory, and see ``check_parent_writable``."""
+    path = Path(path)
+    if path.is_dir():
+        raise OutputError(f"--out {str(path)!r}: is a directory; give a file name")
+    return check_parent_writable(path, overwrite)
 
 
 def load_result(path: str | Path) -> Result:

@@ -6,6 +6,7 @@ import math
 import numpy as np
 
 from .paths import unit
+from .runs import intervals_where  # noqa: F401  (part of this module's API)
 
 
 def sliding_envelope(signal, fs: float, window_s: float = 0.005) -> tuple[np.ndarray, np.ndarray]:
@@ -43,18 +44,6 @@ def edge_margin_deg(contact_normal, contact_radius_m, cup_radius_m: float,
     patch = np.degrees(np.asarray(contact_radius_m) / cup_radius_m)
     margin = 0.5 * coverage_deg - (from_pole + patch)
     return np.where(np.linalg.norm(contact_normal, axis=1) > 0, margin, np.nan)
-
-
-def intervals_where(time_s, mask) -> list[tuple[float, float]]:
-    """(start, end) of each run where ``mask`` holds."""
-    m = np.asarray(mask, dtype=bool)
-    if not m.any():
-        return []
-    edges = np.flatnonzero(np.diff(m.astype(np.int8)))
-    starts = np.r_[0, edges + 1][m[np.r_[0, edges + 1]]]
-    ends = np.r_[edges, m.size - 1][m[np.r_[edges, m.size - 1]]]
-    t = np.asarray(time_s)
-    return [(float(t[s]), float(t[e])) for s, e in zip(starts, ends)]
 
 
 def archard_sliding_work(time_s, normal_force_N, sliding_velocity_m_s) -> float:

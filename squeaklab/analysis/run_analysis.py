@@ -9,7 +9,7 @@ import numpy as np
 from . import loads, paths
 from .penetration import Harmonics, harmonic_analysis
 from .pitch import F0Track, track_f0
-from .spectral import Spectrogram, highpass, spectrogram, vibration_signal
+from .spectral import Spectrogram, highpass, project, spectrogram
 from .stickslip import Phase, phase_fractions, segment_stick_slip
 from .verdict import Verdict, squeak_verdict
 
@@ -48,12 +48,18 @@ class RunAnalysis:
 MIN_LEVEL_BY_UNIT = {"m/s²": 1.0, "FS": 1e-3}
 
 
-def analyse_sound(signal, fs: float, at_s: list[float], unit: str, t0: float = 0.0) -> SoundAnalysis:
+def squeak_track(signal, fs: float, unit: str, t0: float = 0.0) -> tuple[F0Track, Verdict]:
+    """The f0 track and the squeak verdict, in times from ``t0``."""
     track = track_f0(signal, fs, F0_MIN_HZ, min(F0_MAX_HZ, 0.45 * fs))
     verdict = squeak_verdict(signal, track, min_level=MIN_LEVEL_BY_UNIT[unit])
     # frame times index the signal until here; from now on they are run times
     track.time_s = track.time_s + t0
     verdict.intervals_s = [(a + t0, b + t0) for a, b in verdict.intervals_s]
+    return track, verdict
+
+
+def analyse_sound(signal, fs: float, at_s: list[float], unit: str, t0: float = 0.0) -> SoundAnalysis:
+    track, verdict = squeak_track(signal, fs, unit, t0)
     spec = spectrogram(signal, fs, t0=t0)
     time = t0 + np.arange(len(signal)) / fs
     # harmonics of the squeak: its fundamental is searched in the tracker's band (the normal
@@ -74,7 +80,8 @@ def analyse_run(run, at_s: list[float]) -> RunAnalysis:
     cfg, derived = md["config"], md["derived"]
     fs = md["sample_rate_Hz"]
     t = run.time_s
-    signal, axis = vibration_signal(run.acceleration_m_s2, fs)
+    acc_hp = highpass(run.acceleration_m_s2, fs, axis=0)
+    signal, axis = project(acc_hp)
     sound = analyse_sound(signal, fs, at_s, "m/s²", t0=float(t[0]))
     pen = [harmonic_analysis(t, run.penetration_m, at) for at in at_s]
 
@@ -167,13 +174,11 @@ def analyse_run(run, at_s: list[float]) -> RunAnalysis:
                  "ideal_joint_J_per_cycle": wear_ideal,
                  "ratio_to_ideal": wear / wear_ideal if wear_ideal > 0 else math.nan},
     }
-    acc_hp = highpass(run.acceleration_m_s2, fs, axis=0)
     axis_spectrograms = [spectrogram(acc_hp[:, i], fs, t0=float(t[0])) for i in range(3)]
     series = {"axis_spectrograms": axis_spectrograms, "contact": contact, "ideal": ideal, "gait_scale": gait_scale, "track": track,
               "on_head": on_head, "lengths": lengths, "start": start, "margin": margin,
               "moment_envelope": (moment_lo, moment_hi),
-              "pressure_envelope": (pressure_lo, pressure_hi), "speed": speed,
-              "position_hp": highpass(run.position_m, fs, axis=0)}
+              "pressure_envelope": (pressure_lo, pressure_hi), "speed": speed}
     return RunAnalysis(run, sound, axis, at_s, pen, phases, numbers, series)
 
 

@@ -83,7 +83,12 @@ def vibration_signal(acceleration_m_s2, fs: float, axis="principal") -> tuple[np
     ``axis`` is 'x', 'y', 'z', 'principal' (largest vibration energy) or a 3-vector. A linear
     projection, never the magnitude, which would rectify and double the frequencies.
     """
-    hp = highpass(acceleration_m_s2, fs, axis=0)
+    return project(highpass(acceleration_m_s2, fs, axis=0), axis)
+
+
+def project(vectors, axis="principal") -> tuple[np.ndarray, np.ndarray]:
+    """(N, 3) samples along 'x', 'y', 'z', 'principal' or a 3-vector: (signal, unit axis)."""
+    hp = np.asarray(vectors, dtype=float)
     if isinstance(axis, str):
         if axis == "principal":
             direction = principal_axis(hp)

@@ -5,6 +5,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .runs import runs
+
 STICK, SLIP, STICK_SLIP = "stick", "slip", "stick-slip"
 
 
@@ -17,14 +19,6 @@ class Phase:
     @property
     def duration_s(self) -> float:
         return self.end_s - self.start_s
-
-
-def _runs(mask: np.ndarray) -> list[tuple[int, int, bool]]:
-    """(first, last + 1, value) of each run of equal values."""
-    edges = np.flatnonzero(np.diff(mask.astype(np.int8))) + 1
-    starts = np.r_[0, edges]
-    ends = np.r_[edges, mask.size]
-    return [(int(s), int(e), bool(mask[s])) for s, e in zip(starts, ends)]
 
 
 def segment_stick_slip(time_s, sliding_speed_m_s, v0_m_s: float,
@@ -56,7 +50,7 @@ def segment_stick_slip(time_s, sliding_speed_m_s, v0_m_s: float,
             phases.append(Phase(STICK_SLIP, t[s], t[e - 1] + dt))
         pending_short.clear()
 
-    for s, e, is_stick in _runs(stick):
+    for s, e, is_stick in runs(stick):
         if (e - s) * dt < min_phase_s:
             pending_short.append((s, e, is_stick))
             continue

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .pitch import F0Track
+from .runs import runs
 
 # A frame sounds when its tonal component is clear and strong enough; the run squeaks when
 # such frames last long enough. Defaults, stated in every report:
@@ -46,9 +47,8 @@ def squeak_verdict(signal, track: F0Track, *, min_confidence: float = MIN_CONFID
     keep = np.zeros_like(sounding)
     intervals = []
     hop_s = track.hop / track.sample_rate_Hz
-    edges = np.flatnonzero(np.diff(np.r_[0, sounding.astype(np.int8), 0]))
-    for s, e in zip(edges[::2], edges[1::2]):
-        if e - s >= min_run_frames:
+    for s, e, on in runs(sounding):
+        if on and e - s >= min_run_frames:
             keep[s:e] = True
             intervals.append((float(track.time_s[s] - hop_s / 2), float(track.time_s[e - 1] + hop_s / 2)))
     sounding_s = float(keep.sum() * hop_s)
