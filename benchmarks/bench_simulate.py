@@ -3,7 +3,7 @@
     python benchmarks/bench_simulate.py [--skip-scipy]
 
 1. the same 20 ms stance window (default config) integrated by the compiled RKF45 and by
-   scipy's solve_ivp RK45 with the plain-Python right-hand side of ``squeaklab.reference``:
+   scipy's solve_ivp RK45 with the plain-Python right-hand side of ``reference_model``:
    microseconds per accepted step and their ratio (target >= 150x);
 2. the full default cycle: wall time (target <= 6 s after compile), accepted and rejected
    steps, peak resident memory (fresh process);
@@ -19,6 +19,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -58,9 +59,10 @@ print(json.dumps({"wall_s": md["wall_time_s"], "accepted": md["accepted_steps"],
 def stance_window(skip_scipy: bool) -> None:
     import squeaklab
     from scipy.integrate import solve_ivp
-    from squeaklab.config import resolve_config
-    from squeaklab.gait import gait_from_config
-    from squeaklab.reference import ReferenceModel
+    from squeaklab.inputs.config import resolve_config
+    from squeaklab.inputs.gait import gait_from_config
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))   # the test oracle
+    from reference_model import ReferenceModel
 
     cfg = resolve_config()
     before = squeaklab.simulate(cfg, duration_s=WINDOW_START_S)

@@ -8,7 +8,7 @@ bisection on it, and the support-damping calibration to an onset at 0.30.
 import time
 
 import squeaklab
-from squeaklab.linear_stability import calibrate_damping, critical_friction
+from squeaklab.linear.stability import calibrate_damping, critical_friction
 
 
 def best_of(n, fn):

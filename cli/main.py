@@ -78,7 +78,7 @@ def _say(text: str) -> None:
 def _progress(label: str, quiet: bool, unit: str = "steps"):
     if quiet:
         return None
-    from .progress import ProgressLine, SimulationProgress
+    from squeaklab.cli.progress import ProgressLine, SimulationProgress
 
     return SimulationProgress(label) if label == "simulate" else ProgressLine(label, unit=unit)
 
@@ -86,7 +86,7 @@ def _progress(label: str, quiet: bool, unit: str = "steps"):
 @app.command("config")
 def config_command() -> None:
     """Print the complete default config, commented, ready to copy and edit."""
-    from squeaklab.config import default_config_toml
+    from squeaklab.inputs.config import default_config_toml
 
     typer.echo(default_config_toml(), nl=False)
 
@@ -103,11 +103,11 @@ def simulate_command(
     wav: bool = typer.Option(False, "--wav", metavar="", help="Also write the listening WAV into audio_out/."),
 ) -> None:
     """Integrate the head-in-cup model over the configured gait cycles."""
-    from squeaklab import files
-    from squeaklab.config import resolve_config
-    from squeaklab.errors import IntegrationError, SqueaklabError
-    from squeaklab.gait import gait_from_config
-    from squeaklab.listen import check_wav_target, default_wav_path
+    from squeaklab.base import files
+    from squeaklab.inputs.config import resolve_config
+    from squeaklab.base.errors import IntegrationError, SqueaklabError
+    from squeaklab.inputs.gait import gait_from_config
+    from squeaklab.sound.listening import check_wav_target, default_wav_path
 
     cfg = resolve_config(config, set_)
     gait = gait_from_config(cfg["gait"])    # a bad gait file fails before any compile
@@ -121,7 +121,7 @@ def simulate_command(
             raise SqueaklabError(f"--wav: a {duration:g} s run is too short to listen to; it needs at "
                                  f"least {MIN_WAV_RUN_S:g} s (gait.cycles x gait.period_s)")
 
-    from squeaklab.simulation import simulate
+    from squeaklab.simulation.driver import simulate
 
     try:
         result = simulate(cfg, gait=gait, progress=_progress("simulate", quiet))
@@ -147,9 +147,9 @@ def simulate_command(
 def _write_listening(run, source: Path, out: Optional[Path], *, axis="principal", repeat=1,
                      rate=48_000, gain=None, pcm16=False, overwrite=False, quiet=False,
                      inputs=()) -> None:
-    from squeaklab.listen import default_wav_path, listening_signal, write_wav
+    from squeaklab.sound.listening import default_wav_path, listening_signal, write_wav
 
-    from squeaklab import files
+    from squeaklab.base import files
 
     target = files.output_path(out, default_wav_path(source).name) if out else default_wav_path(source)
     listening = listening_signal(run, axis=axis, repeat=repeat, rate=rate,
@@ -183,7 +183,7 @@ def listen_command(
     overwrite: bool = OVERWRITE_OPTION,
 ) -> None:
     """Write a WAV of the head vibration (and a JSON sidecar with the scale) to listen to."""
-    from squeaklab.results import load_result
+    from squeaklab.simulation.result import load_result
 
     run = load_result(run_path)
     _write_listening(run, run_path, out, axis=axis, repeat=repeat, rate=rate, gain=gain,
@@ -204,7 +204,7 @@ def analyze_command(
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Report on a simulation or a recorded squeak: report.html, report.md, figures/, summary.json."""
-    from squeaklab.report import analyze_source
+    from squeaklab.report.run_report import analyze_source
 
     path, line = analyze_source(source, out, at_s=at, channel=channel, overwrite=overwrite,
                                 progress=_progress("analyze", quiet))
@@ -227,7 +227,7 @@ def compare_command(
     overwrite: bool = OVERWRITE_OPTION,
 ) -> None:
     """Predicted squeak f0 of runs beside recordings and published measurements."""
-    from squeaklab.compare import compare_files
+    from squeaklab.analysis.compare import compare_files
 
     path, words = compare_files(list(runs or []), list(recording), out, channel=channel,
                                 start_s=start, end_s=end, overwrite=overwrite)
@@ -254,7 +254,7 @@ def stability_command(
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Linear (complex-eigenvalue) stability of steady sliding over the gait."""
-    from squeaklab.linear_stability import stability_report
+    from squeaklab.linear.stability import stability_report
 
     path, lines = stability_report(config, overrides=set_, out=out, points=points, run_path=run_path,
                                    find_critical=critical, target_friction=calibrate,
@@ -300,7 +300,7 @@ def sweep_command(
         try:
             search = CriticalSearch(float(low), float(high), tolerance)
         except ValueError:
-            from squeaklab.errors import SqueaklabError
+            from squeaklab.base.errors import SqueaklabError
 
             raise SqueaklabError(f"--friction-range {friction_range!r}: must look like LOW:HIGH") from None
     outcome = run_sweep(sweep_spec, out, executor=executor, workers=workers, scheduler=scheduler,
@@ -338,7 +338,7 @@ def _one_line(text: str) -> str:
 
 
 def _interrupt(signum, frame):
-    from squeaklab.errors import Interrupted
+    from squeaklab.base.errors import Interrupted
 
     raise Interrupted(signal.Signals(signum).name, SIGNAL_EXIT[signum])
 
@@ -347,7 +347,7 @@ def main(argv: list[str] | None = None) -> int:
     """Run the command line on ``argv``; returns the exit code."""
     from typer._click.exceptions import ClickException, NoArgsIsHelpError
 
-    from squeaklab.errors import Interrupted, SqueaklabError
+    from squeaklab.base.errors import Interrupted, SqueaklabError
 
     previous = {s: signal.signal(s, _interrupt) for s in SIGNAL_EXIT}
     try:

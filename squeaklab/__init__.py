@@ -4,20 +4,25 @@
 ``load_result(path)`` reads a saved run; ``stability(config)`` maps the linear stability
 of steady sliding over the gait; ``squeak_summary(run)`` answers "does it squeak, at what
 pitch, in stance and in swing". Heavy modules (numba, scipy) load on first use.
+
+The folders follow the data (``docs/architecture.md``): ``inputs`` (config, gait) ->
+``core`` (compiled physics) -> ``simulation`` (driver, result file) -> ``analysis`` ->
+``report``, ``sound``, ``linear`` (stability) -> ``sweep``; ``base`` holds the plumbing.
 """
 from __future__ import annotations
 
 __version__ = "0.2.0"
 
 _LAZY = {
-    "simulate": ("simulation", "simulate"),
-    "load_result": ("results", "load_result"),
-    "Result": ("results", "Result"),
-    "resolve_config": ("config", "resolve_config"),
-    "Gait": ("gait", "Gait"),
-    "stability": ("linear_stability", "stability"),
-    "critical_friction": ("linear_stability", "critical_friction"),
+    "simulate": ("simulation.driver", "simulate"),
+    "load_result": ("simulation.result", "load_result"),
+    "Result": ("simulation.result", "Result"),
+    "resolve_config": ("inputs.config", "resolve_config"),
+    "Gait": ("inputs.gait", "Gait"),
+    "stability": ("linear.stability", "stability"),
+    "critical_friction": ("linear.stability", "critical_friction"),
     "squeak_summary": ("analysis.squeak", "squeak_summary"),
+    "track_f0": ("analysis.pitch", "track_f0"),
 }
 __all__ = [*_LAZY, "__version__"]
 
@@ -29,3 +34,7 @@ def __getattr__(name):
         module, attribute = _LAZY[name]
         return getattr(importlib.import_module(f".{module}", __name__), attribute)
     raise AttributeError(f"module 'squeaklab' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

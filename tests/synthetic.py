@@ -2,10 +2,10 @@
 import numpy as np
 
 import squeaklab
-from squeaklab.config import resolve_config
-from squeaklab.parameters import derived_quantities
-from squeaklab.results import Result
-from squeaklab.schema import RESULT_ARRAYS, SCHEMA_VERSION
+from squeaklab.inputs.config import resolve_config
+from squeaklab.inputs.parameters import derived_quantities
+from squeaklab.simulation.result import Result
+from squeaklab.simulation.schema import RESULT_ARRAYS, SCHEMA_VERSION
 
 
 def synthetic_result(time_s, config=None, **arrays) -> Result:

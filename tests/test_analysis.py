@@ -8,13 +8,13 @@ import squeaklab
 from squeaklab.analysis import loads, paths
 from squeaklab.analysis import track_f0
 from squeaklab.analysis.filters import butter_sos, running_min_max, sosfiltfilt
-from squeaklab.analysis.penetration import harmonic_analysis
+from squeaklab.analysis.harmonics import harmonic_analysis
 from squeaklab.analysis.spectral import spectrogram, spectrograms
 from squeaklab.analysis.squeak import analyse_run_squeak, squeak_summary, weighted_median
 from squeaklab.analysis.stickslip import phase_fractions, stick_slip_windows
 from squeaklab.analysis.verdict import squeak_verdict
 from squeaklab.analysis.vibration import principal_axis, settled_index, vibration_of_run
-from squeaklab.gait import femur_rotation
+from squeaklab.inputs.gait import femur_rotation
 
 from signals import cents, tone
 from synthetic import synthetic_result
@@ -115,7 +115,7 @@ def test_vibration_pipeline_trims_filters_and_finds_the_axes():
 
 def test_a_run_too_short_to_analyse_says_so():
     t = np.arange(2000) / 200_000
-    with pytest.raises(squeaklab.errors.SqueaklabError, match="the analysis needs at least 50 ms"):
+    with pytest.raises(squeaklab.base.errors.SqueaklabError, match="the analysis needs at least 50 ms"):
         vibration_of_run(synthetic_result(t))
 
 

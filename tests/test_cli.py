@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import squeaklab
-from squeaklab.config import resolve_config
+from squeaklab.inputs.config import resolve_config
 
 from clirun import assert_one_line_error, run_cli
 

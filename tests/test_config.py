@@ -3,9 +3,9 @@ import tomllib
 
 import pytest
 
-from squeaklab.config import (FIELDS, FLOAT, INT, SCHEMA, default_config_toml, parse_override,
+from squeaklab.inputs.config import (FIELDS, FLOAT, INT, SCHEMA, default_config_toml, parse_override,
                               parse_overrides, resolve_config)
-from squeaklab.errors import ConfigError, SqueaklabError
+from squeaklab.base.errors import ConfigError, SqueaklabError
 
 
 def test_printed_default_config_is_the_default():

@@ -12,9 +12,9 @@ SCRIPT = r"""
 import json, sys
 import numpy as np
 import squeaklab
-import squeaklab.simulation as sim
+import squeaklab.simulation.driver as sim
 from squeaklab.core import layout as L
-from squeaklab.errors import IntegrationError
+from squeaklab.base.errors import IntegrationError
 
 import squeaklab.core.rkf45 as rkf45
 report = {"jit_disabled": type(rkf45.integrate).__name__ == "function"}

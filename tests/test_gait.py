@@ -4,10 +4,10 @@ import math
 import numpy as np
 import pytest
 
-from squeaklab.errors import ConfigError, GaitFileError
-from squeaklab.gait import (GAIT_COLUMNS, WALKING_DIRECTION_FEMUR, Gait, angular_velocity,
+from squeaklab.base.errors import ConfigError, GaitFileError
+from squeaklab.inputs.gait import (GAIT_COLUMNS, WALKING_DIRECTION_FEMUR, Gait, angular_velocity,
                             femur_rotation, gait_from_config, preset_gait, read_gait_csv)
-from squeaklab.config import resolve_config
+from squeaklab.inputs.config import resolve_config
 
 PHASE = np.linspace(0.0, 1.0, 4001)
 

@@ -15,8 +15,8 @@ import pytest
 import soundfile
 
 import squeaklab
-from squeaklab.errors import SqueaklabError
-from squeaklab.schema import RESULT_ARRAYS
+from squeaklab.base.errors import SqueaklabError
+from squeaklab.simulation.schema import RESULT_ARRAYS
 
 from clirun import assert_one_line_error, run_cli
 
@@ -299,12 +299,12 @@ def test_parse_errors_are_one_line_exit_2(run_file, args, fragment):
 
 
 def test_an_unexpected_error_is_one_line_exit_70(monkeypatch, tmp_path):
-    import squeaklab.simulation
+    import squeaklab.simulation.driver
 
     def broken(*args, **kwargs):
         raise ValueError("boom")
 
-    monkeypatch.setattr(squeaklab.simulation, "simulate", broken)
+    monkeypatch.setattr(squeaklab.simulation.driver, "simulate", broken)
     assert_one_line_error(run_cli("simulate", "--out", tmp_path / "r.npz", "--quiet"), "internal error", code=70)
 
 
@@ -327,7 +327,7 @@ def test_a_signal_mid_run_is_one_message_and_leaves_nothing(tmp_path, signame, c
 
 
 def test_stale_temp_files_of_our_naming_are_removed_on_the_next_write(tmp_path):
-    from squeaklab import files
+    from squeaklab.base import files
 
     target = tmp_path / "out.txt"
     dead_pid = 2 ** 22 + 12345                    # above Linux's pid_max: no such process

@@ -5,12 +5,12 @@ from scipy.integrate import solve_ivp
 
 import squeaklab
 from squeaklab import Gait, core
-from squeaklab.config import resolve_config
+from squeaklab.inputs.config import resolve_config
 from squeaklab.core.rkf45 import RKF45_A, RKF45_B4, RKF45_B5, RKF45_C
-from squeaklab.errors import IntegrationError
-from squeaklab.gait import gait_from_config
-from squeaklab.reference import ReferenceModel
-from squeaklab.simulation import model_vector
+from squeaklab.base.errors import IntegrationError
+from squeaklab.inputs.gait import gait_from_config
+from reference_model import ReferenceModel
+from squeaklab.simulation.driver import model_vector
 
 WINDOW_START_S, WINDOW_S = 0.2, 0.005   # 5 ms of stance: load ~2 kN, stick-slip
 

@@ -7,9 +7,9 @@ import soundfile
 from scipy.signal.windows import kaiser
 
 from clirun import assert_one_line_error, run_cli
-from squeaklab.compare import F0Set, compare, overlap, sentences
-from squeaklab.listen import listening_signal, read_back_m_s2, write_wav
-from squeaklab.literature import MEASURED_SQUEAKS, as_table
+from squeaklab.analysis.compare import F0Set, compare, overlap, sentences
+from squeaklab.sound.listening import listening_signal, read_back_m_s2, write_wav
+from squeaklab.analysis.literature import MEASURED_SQUEAKS, as_table
 from synthetic import synthetic_result
 
 FS_RUN = 200_000
@@ -98,8 +98,8 @@ def test_pcm16_is_tpdf_dithered(tmp_path):
 
 
 def test_wav_of_the_default_run_has_the_runs_fundamental(tmp_path, default_run):
-    from squeaklab.audio import read_recording
-    from squeaklab.compare import f0_of_recording, f0_of_run
+    from squeaklab.sound.recordings import read_recording
+    from squeaklab.analysis.compare import f0_of_recording, f0_of_run
 
     wav, _ = write_wav(listening_signal(default_run), tmp_path / "default.wav")
     from_run = f0_of_run(default_run, "run")

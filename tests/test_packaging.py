@@ -14,7 +14,7 @@ def test_every_package_directory_is_listed_in_pyproject():
 
 
 def test_the_readme_documents_the_result_schema_and_its_first_two_commands():
-    from squeaklab.schema import RESULT_ARRAYS
+    from squeaklab.simulation.schema import RESULT_ARRAYS
 
     readme = (ROOT / "README.md").read_text()
     for spec in RESULT_ARRAYS:

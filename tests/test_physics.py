@@ -7,8 +7,8 @@ from scipy.integrate import solve_ivp
 
 import squeaklab
 from squeaklab import Gait
-from squeaklab.config import resolve_config
-from squeaklab.simulation import derived_quantities
+from squeaklab.inputs.config import resolve_config
+from squeaklab.simulation.driver import derived_quantities
 
 from conftest import HEAD_28MM, angle_deg, with_sections
 

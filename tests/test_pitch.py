@@ -53,7 +53,7 @@ def test_channels_are_tracked_together():
 
 
 def test_bad_arguments_are_refused():
-    from squeaklab.errors import SqueaklabError
+    from squeaklab.base.errors import SqueaklabError
 
     with pytest.raises(SqueaklabError, match="fmin"):
         track_f0(np.zeros(1000), 16000, 300, 9000)

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import soundfile
 
-from squeaklab.document import count, number, percent, si, si_range
-from squeaklab.report import RUN_FIGURES
+from squeaklab.report.document import count, number, percent, si, si_range
+from squeaklab.report.run_report import RUN_FIGURES
 
 from clirun import assert_one_line_error, run_cli
 from signals import tone

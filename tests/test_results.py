@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 import squeaklab
-from squeaklab.errors import OutputError, ResultFileError
-from squeaklab.results import RESULT_ARRAYS
+from squeaklab.base.errors import OutputError, ResultFileError
+from squeaklab.simulation.result import RESULT_ARRAYS
 
 
 @pytest.fixture(scope="module")

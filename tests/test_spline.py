@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from scipy.interpolate import CubicSpline
 
-from squeaklab.spline import PeriodicSpline, smooth_periodic_curve
+from squeaklab.inputs.spline import PeriodicSpline, smooth_periodic_curve
 
 
 @pytest.mark.parametrize("nonuniform", [False, True])

@@ -7,9 +7,9 @@ import pytest
 
 import squeaklab
 from squeaklab import Gait, core
-from squeaklab.config import resolve_config
-from squeaklab.linear_stability import calibrate_damping, critical_friction, stability
-from squeaklab.parameters import derived_quantities, model_vector
+from squeaklab.inputs.config import resolve_config
+from squeaklab.linear.stability import calibrate_damping, critical_friction, stability
+from squeaklab.inputs.parameters import derived_quantities, model_vector
 
 from clirun import assert_one_line_error, run_cli
 

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from squeaklab.errors import SqueaklabError
+from squeaklab.base.errors import SqueaklabError
 from squeaklab.sweep import CriticalSearch, build_spec, run_sweep
 from squeaklab.sweep.plots import power_law
 from squeaklab.sweep.spec import parse_param

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import SqueaklabError
+from ..base.errors import SqueaklabError
 
 FRAME_S = 0.043
 ZERO_PAD = 2

@@ -11,10 +11,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..bands import GAIT_HIGHPASS_HZ, squeak_f0_band
+from .bands import GAIT_HIGHPASS_HZ, squeak_f0_band
 from . import loads, paths
-from .penetration import Harmonics, harmonic_analysis
-from ..gait import femur_rotation
+from .harmonics import Harmonics, harmonic_analysis
+from ..inputs.gait import femur_rotation
 from .spectral import Spectrogram, spectrograms
 from .squeak import SqueakAnalysis, analyse_run_squeak
 from .stickslip import StickSlipWindows, phase_fractions, stick_slip_windows

@@ -5,7 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..bands import AUDIBLE_MAX_HZ
+from .bands import AUDIBLE_MAX_HZ
 
 WINDOW_S = 0.02
 OVERLAP = 0.75

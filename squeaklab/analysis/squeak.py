@@ -20,7 +20,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from ..bands import squeak_f0_band
+from .bands import squeak_f0_band
 from .pitch import F0Track, track_f0
 from .verdict import MIN_LEVEL_BY_UNIT, Verdict, squeak_verdict
 

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .pitch import F0Track
-from .runs import runs
+from .intervals import runs
 
 MIN_DURATION_S = 0.03       # total sounding time
 MIN_RUN_FRAMES = 3          # a sounding stretch is at least this many consecutive frames

@@ -20,8 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..bands import GAIT_HIGHPASS_HZ
-from ..errors import SqueaklabError
+from .bands import GAIT_HIGHPASS_HZ
+from ..base.errors import SqueaklabError
 
 SETTLE_HOLD_S = 0.010
 MIN_SETTLED_S = 0.05         # an f0 frame is 43 ms: less cannot be analysed

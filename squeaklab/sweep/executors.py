@@ -18,7 +18,7 @@ import logging
 import multiprocessing
 import os
 
-from ..errors import SqueaklabError, name
+from ..base.errors import SqueaklabError, name
 from .worker import init_worker
 
 EXECUTORS = ("serial", "process", "dask")

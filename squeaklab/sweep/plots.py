@@ -18,9 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import files
-from ..document import si
-from ..errors import SqueaklabError
+from ..base import files
+from ..report.document import si
+from ..base.errors import SqueaklabError
 
 HEAD_RADIUS = "implant.head_radius_m"
 PHASE_COLUMNS = (("stance", "f0_stance_Hz", "tab:red"), ("swing", "f0_swing_Hz", "tab:blue"),
@@ -47,7 +47,7 @@ STIFF = ("youngs_modulus_Pa",)
 def axis_scale(key: str) -> tuple[float, str]:
     """The factor and axis label that show a config key or result column in readable units
     (lengths in mm, clearance and penetration in µm, f0 in kHz, pressure in MPa)."""
-    from ..config import FIELDS
+    from ..inputs.config import FIELDS
 
     if key in FIELDS:
         name, unit = key, FIELDS[key].unit

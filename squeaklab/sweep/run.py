@@ -19,8 +19,8 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..errors import ParameterError, SqueaklabError
-from ..parameters import dynamic_to_static_ratio
+from ..base.errors import ParameterError, SqueaklabError
+from ..inputs.parameters import dynamic_to_static_ratio
 from .executors import open_executor
 from .spec import Case, SweepSpec
 from .store import SweepStore

@@ -34,8 +34,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
-from ..config import FIELDS, FLOAT, INT, config_identity, parse_override, resolve_config, suggest_key
-from ..errors import ConfigError, SqueaklabError, name, shown
+from ..inputs.config import FIELDS, FLOAT, INT, config_identity, parse_override, resolve_config, suggest_key
+from ..base.errors import ConfigError, SqueaklabError, name, shown
 
 MAX_CASES_WITHOUT_YES = 10_000
 MAX_POINTS_PER_AXIS = 1_000_000
@@ -204,7 +204,7 @@ def _axes_from_toml(data: dict, where: str) -> list[Axis]:
 
 
 def load_spec_file(path: str | Path) -> list[Axis]:
-    from ..files import read_input
+    from ..base.files import read_input
 
     data = read_input(path, MAX_SPEC_BYTES, "spec", "a TOML sweep spec")
     try:
@@ -218,7 +218,7 @@ def build_spec(config=None, overrides=None, params: list[str] | None = None, spe
                yes: bool = False) -> SweepSpec:
     """The sweep from a base config (TOML path or dict, plus ``section.key=value`` overrides),
     ``--param`` axes and an optional TOML spec file."""
-    from ..config import parse_overrides
+    from ..inputs.config import parse_overrides
 
     base_overrides = dict(overrides) if isinstance(overrides, Mapping) else parse_overrides(overrides)
     base = resolve_config(config, base_overrides)

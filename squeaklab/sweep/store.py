@@ -16,9 +16,10 @@ import math
 import time
 from pathlib import Path
 
-from .. import __version__, files
-from ..config import config_identity
-from ..errors import SqueaklabError, name
+from .. import __version__
+from ..base import files
+from ..inputs.config import config_identity
+from ..base.errors import SqueaklabError, name
 from .spec import Case, SweepSpec
 from .worker import RESULT_COLUMNS
 

@@ -19,7 +19,7 @@ def init_worker() -> None:
     for variable in THREAD_VARIABLES:
         os.environ.setdefault(variable, "1")
     import squeaklab
-    from squeaklab.analysis.squeak import squeak_summary
+    from ..analysis.squeak import squeak_summary
 
     try:
         squeak_summary(squeaklab.simulate({"gait": {"period_s": 0.06}}))
@@ -31,11 +31,11 @@ def run_case(job: dict) -> dict:
     """Simulate and summarise one case: ``job`` holds index, config, config_hash and
     run_path (where to keep the result, or None). Never raises for a case's own failure:
     the error is part of the returned row."""
-    from squeaklab.analysis.run_analysis import design_metrics
-    from squeaklab.analysis.squeak import analyse_run_squeak
-    from squeaklab.analysis.vibration import vibration_of_run
-    from squeaklab.errors import IntegrationError, SqueaklabError
-    from squeaklab.simulation import simulate
+    from ..analysis.run_analysis import design_metrics
+    from ..analysis.squeak import analyse_run_squeak
+    from ..analysis.vibration import vibration_of_run
+    from ..base.errors import IntegrationError, SqueaklabError
+    from ..simulation.driver import simulate
 
     start = time.perf_counter()
     row: dict = {}

@@ -11,10 +11,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import files
+from ..base import files
 from .document import (Bullets, Document, Figure, Paragraph, Section, Table, count, number, percent,
                        si, si_range, to_html, to_markdown, yes_no)
-from .errors import SqueaklabError, name
+from ..base.errors import SqueaklabError, name
 
 DEFAULT_AT_S = 0.5
 HALF_WINDOW_S = 0.01            # a 20 ms harmonic window must fit around --at
@@ -175,7 +175,7 @@ RUN_FIGURES = (
 
 
 def _run_figure(key: str, a):
-    from .analysis import figures as F
+    from . import run_figures as F
 
     if key == "squeak":
         return F.squeak_figure(a.squeak, "Head vibration", a.run)
@@ -190,7 +190,7 @@ _RENDER: tuple | None = None     # (make_figure, folder) for the forked renderer
 
 
 def _render_one(key: str) -> str:
-    from .analysis.figures import save_figure
+    from .run_figures import save_figure
 
     make_figure, folder = _RENDER
     save_figure(make_figure(key), folder / "figures" / f"{key}.png")
@@ -250,8 +250,8 @@ def _write_report(out: Path, document: Document, figures: list[tuple[str, str]],
 def analyze_run_report(run, out, at_s: list[float] | None = None, overwrite: bool = False,
                        source: str = "", progress=None) -> Path:
     """Analyse a Result and write its report folder ``out``."""
-    from .analysis.run_analysis import analyse_run
-    from .analysis.vibration import vibration_of_run
+    from ..analysis.run_analysis import analyse_run
+    from ..analysis.vibration import vibration_of_run
 
     files.check_output(out, overwrite=overwrite, folder=True)
     vibration = vibration_of_run(run)      # fails early (one line) for a run too short
@@ -269,12 +269,12 @@ def analyze_run_report(run, out, at_s: list[float] | None = None, overwrite: boo
 def analyze_audio_report(recording, out, at_s: list[float] | None = None, overwrite: bool = False,
                          progress=None) -> Path:
     """Analyse a recorded squeak and write its report folder ``out``."""
-    from .analysis.figures import spectrogram_f0, squeak_figure
-    from .analysis.penetration import harmonic_analysis
-    from .analysis.run_analysis import harmonics_numbers
-    from .analysis.spectral import spectrogram
-    from .analysis.squeak import analyse_squeak
-    from .bands import squeak_f0_band
+    from .run_figures import spectrogram_f0, squeak_figure
+    from ..analysis.harmonics import harmonic_analysis
+    from ..analysis.run_analysis import harmonics_numbers
+    from ..analysis.spectral import spectrogram
+    from ..analysis.squeak import analyse_squeak
+    from ..analysis.bands import squeak_f0_band
 
     files.check_output(out, overwrite=overwrite, folder=True)
     fs = recording.sample_rate_Hz
@@ -325,7 +325,7 @@ def source_kind(source: str | Path) -> str:
         raise SqueaklabError(f"{str(source)!r}: is empty")
     if head.startswith(b"PK") or source.suffix == ".npz":
         return "result"
-    from .audio import is_audio
+    from ..sound.recordings import is_audio
 
     if is_audio(source):
         return "audio"
@@ -353,11 +353,11 @@ def analyze_source(source: str | Path, out: str | Path | None = None, *, at_s=No
     out = Path(out) if out is not None else source.with_name(f"{source.stem}-report")
     files.check_output(out, overwrite=overwrite, folder=True, inputs=[source])
     if source_kind(source) == "result":
-        from .results import load_result
+        from ..simulation.result import load_result
 
         path = analyze_run_report(load_result(source), out, at_s, overwrite, str(source), progress)
     else:
-        from .audio import read_recording
+        from ..sound.recordings import read_recording
 
         path = analyze_audio_report(read_recording(source, channel), out, at_s, overwrite, progress)
     return path, summary_line(json.loads((path / "summary.json").read_text()))

@@ -25,12 +25,12 @@ from typing import Mapping
 
 import numpy as np
 
-from .config import resolve_config
-from .core import layout as L
-from .core.linear import NO_LOAD
-from .errors import ParameterError, SqueaklabError
-from .gait import Gait, gait_from_config
-from .parameters import derived_quantities, dynamic_to_static_ratio, model_vector
+from ..inputs.config import resolve_config
+from ..core import layout as L
+from ..core.linear import NO_LOAD
+from ..base.errors import ParameterError, SqueaklabError
+from ..inputs.gait import Gait, gait_from_config
+from ..inputs.parameters import derived_quantities, dynamic_to_static_ratio, model_vector
 
 DEFAULT_POINTS = 500
 # a growth rate below this fraction of the mode's own rate is numerical noise: the
@@ -90,7 +90,7 @@ class StabilityMap:
         return self.unstable & ahead
 
     def summary(self) -> dict:
-        from .analysis.runs import intervals_where     # lazily: the analysis package loads numba kernels
+        from ..analysis.intervals import intervals_where     # lazily: the analysis package loads numba kernels
 
         unstable = self.unstable
         i = _argmax(self.growth_rate_1_s)
@@ -170,7 +170,7 @@ def stability(config: Mapping | str | None = None, times=None, *, overrides=None
     >>> round(float(m.growth_rate_1_s[0]), -2), round(float(m.frequency_Hz[0]), -1)
     (6700.0, 3440.0)
     """
-    from . import core
+    from .. import core
 
     cfg = resolve_config(config, overrides)
     if gait is not None and not isinstance(gait, Gait):
@@ -397,8 +397,8 @@ def write_stability(m: StabilityMap, out, *, critical: CriticalFriction | None =
                     overwrite: bool = False) -> Path:
     """``out/`` with stability.csv, stability.json and stability.png (see ``figure``).
     ``run_track`` is an optional (time_s, f0_Hz) of a simulated run to overlay."""
-    from . import files
-    from .analysis.figures import stability_figure, save_figure
+    from ..base import files
+    from ..report.run_figures import stability_figure, save_figure
 
     summary = m.summary()
     if critical is not None:
@@ -420,7 +420,7 @@ def stability_report(config=None, *, overrides=None, out, points: int = DEFAULT_
     """``squeaklab stability``: the map (with the calibrated damping when ``target_friction``
     is given), optionally the critical friction and a run's f0 overlay, written to ``out``.
     Returns (folder, summary lines)."""
-    from . import files
+    from ..base import files
 
     cfg = resolve_config(config, overrides)
     files.check_output(out, overwrite=overwrite, folder=True,
@@ -428,8 +428,8 @@ def stability_report(config=None, *, overrides=None, out, points: int = DEFAULT_
                                            run_path) if p is not None])
     track = None
     if run_path is not None:
-        from .compare import f0_of_run
-        from .results import load_result
+        from ..analysis.compare import f0_of_run
+        from ..simulation.result import load_result
 
         sounding = f0_of_run(load_result(run_path), Path(run_path).stem)
         track = (sounding.time_s % cfg["gait"]["period_s"], sounding.f0_Hz)

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .analysis.vibration import MIN_SETTLED_S
-from .errors import SqueaklabError, name
+from ..analysis.vibration import MIN_SETTLED_S
+from ..base.errors import SqueaklabError, name
 
 MIN_SAMPLE_RATE_HZ = 16_000      # an 8 kHz squeak needs at least this
 SILENCE_RMS = 1e-6               # full scale = 1

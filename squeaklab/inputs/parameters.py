@@ -8,7 +8,7 @@ from typing import Mapping
 
 import numpy as np
 
-from .core import layout as L
+from ..core import layout as L
 from .materials import compliance
 
 
@@ -22,7 +22,7 @@ def contact_stiffness(head_radius_m: float, cup_radius_m: float, sigma_head: flo
 def derived_quantities(cfg: Mapping) -> dict:
     """Mass, inertia, stiffness and Hertz constants that follow from a resolved config.
 
-    >>> from squeaklab.config import resolve_config
+    >>> from squeaklab.inputs.config import resolve_config
     >>> d = derived_quantities(resolve_config({"implant": {"head_radius_m": 0.014}}))
     >>> round(d["head_mass_kg"], 4), f"{d['contact_stiffness_N_m1_5']:.3g}"
     (0.0502, '5e+11')

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import GaitFileError
+from ..base.errors import GaitFileError
 from .spline import PeriodicSpline, smooth_periodic_curve
 
 GAIT_COLUMNS = ("time_s", "load_x_N", "load_y_N", "load_z_N",
@@ -213,8 +213,8 @@ def read_gait_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     ``MIN_GAIT_ROWS`` rows with strictly increasing times from 0; the last row closes the
     cycle (its time is the cycle length, its values repeat the first row's).
     """
-    from .errors import SqueaklabError
-    from .files import read_input
+    from ..base.errors import SqueaklabError
+    from ..base.files import read_input
 
     path = Path(path)
     where = f"gait.file {str(path)!r}"
@@ -287,7 +287,7 @@ def read_gait_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]
 
 def gait_from_config(gait_cfg: dict) -> Gait:
     """The ``[gait]`` section of a resolved config -> Gait."""
-    from .errors import ConfigError
+    from ..base.errors import ConfigError
 
     frame = gait_cfg["load_frame"]
     if gait_cfg["file"]:

@@ -26,10 +26,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__, files
-from .bands import AUDIBLE_MAX_HZ, GAIT_HIGHPASS_HZ, usable_max_hz
-from .budget import check_memory
-from .errors import OutputError, ParameterError, SqueaklabError
+from .. import __version__
+from ..base import files
+from ..analysis.bands import AUDIBLE_MAX_HZ, GAIT_HIGHPASS_HZ, usable_max_hz
+from ..base.budget import check_memory
+from ..base.errors import OutputError, ParameterError, SqueaklabError
 
 AUDIO_DIR = Path("audio_out")
 FADE_S = 0.010
@@ -68,7 +69,7 @@ def resample(signal: np.ndarray, fs_in: float, fs_out: int) -> np.ndarray:
     (n, channels)."""
     import soxr
 
-    from .analysis.filters import butterworth
+    from ..analysis.filters import butterworth
 
     x = np.asarray(signal, dtype=float)
     cutoff = usable_max_hz(fs_out, AUDIBLE_MAX_HZ)
@@ -78,7 +79,7 @@ def resample(signal: np.ndarray, fs_in: float, fs_out: int) -> np.ndarray:
 
 
 def _check(axis, repeat, rate, gain, peak_dbfs):
-    from .analysis.vibration import CHANNEL_LAYOUTS
+    from ..analysis.vibration import CHANNEL_LAYOUTS
 
     if axis not in CHANNEL_LAYOUTS:
         raise ParameterError("axis", axis, f"must be one of {', '.join(CHANNEL_LAYOUTS)}")
@@ -96,7 +97,7 @@ def listening_signal(run, *, axis="principal", repeat: int = 1, rate: int = 48_0
                      gain_m_s2_per_full_scale: float | None = None, peak_dbfs: float = -1.0,
                      source: str = "", budget_MiB: float = 0.0) -> Listening:
     """The processed sound of a run (see the module docstring), full scale = 1."""
-    from .analysis.vibration import SETTLE_HOLD_S, vibration_of_run
+    from ..analysis.vibration import SETTLE_HOLD_S, vibration_of_run
 
     _check(axis, repeat, rate, gain_m_s2_per_full_scale, peak_dbfs)
     vib = vibration_of_run(run)

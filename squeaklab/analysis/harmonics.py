@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import SqueaklabError
+from ..base.errors import SqueaklabError
 
 WINDOW_S = 0.02
 N_HARMONICS = 6

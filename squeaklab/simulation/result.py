@@ -15,9 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import files
-from .budget import check_memory, human_bytes
-from .errors import ResultFileError
+from ..base import files
+from ..base.budget import check_memory, human_bytes
+from ..base.errors import ResultFileError
 from .schema import DTYPE, MAX_METADATA_BYTES, METADATA_FIELDS, RESULT_ARRAYS
 
 RESULT_SUFFIX = ".npz"
@@ -52,7 +52,7 @@ class Result:
         return bool(self.metadata.get("complete", False))
 
     def save(self, path: str | Path, overwrite: bool = False) -> Path:
-        """Write atomically (see ``squeaklab.files``); an existing file is kept unless
+        """Write atomically (see ``squeaklab.base.files``); an existing file is kept unless
         ``overwrite``."""
         path = files.check_output(path, overwrite=overwrite, suffixes=(RESULT_SUFFIX,))
         metadata = np.array(files.to_json(self.metadata, indent=None))
@@ -116,8 +116,8 @@ def _check_arrays(headers: dict, where: str) -> None:
 
 
 def _check_metadata(metadata, where: str) -> dict:
-    from .config import resolve_config
-    from .errors import SqueaklabError
+    from ..inputs.config import resolve_config
+    from ..base.errors import SqueaklabError
 
     if not isinstance(metadata, dict):
         raise _fail(where, "its metadata is not a JSON object")

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import SqueaklabError, name
+from ..base.errors import SqueaklabError, name
 from .literature import MEASURED_SQUEAKS, Measurement
 
 BINS_PER_OCTAVE = 12
@@ -43,14 +43,14 @@ def _sounding(sq, label: str, kind: str, note: str = "") -> F0Set:
 
 
 def f0_of_run(run, label: str) -> F0Set:
-    from .analysis.squeak import analyse_run_squeak
+    from .squeak import analyse_run_squeak
 
     return _sounding(analyse_run_squeak(run), label, "run")
 
 
 def f0_of_recording(recording, label: str, start_s: float | None = None,
                     end_s: float | None = None) -> F0Set:
-    from .analysis.squeak import analyse_squeak
+    from .squeak import analyse_squeak
 
     fs = recording.sample_rate_Hz
     duration = recording.signal.size / fs
@@ -130,7 +130,7 @@ def compare(sets: list[F0Set]) -> dict:
 
 
 def sentences(table: dict) -> list[str]:
-    from .document import si, si_range
+    from ..report.document import si, si_range
 
     out = []
     recs = {r["label"]: r for r in table["rows"] if r["kind"] == "recording"}
@@ -205,7 +205,7 @@ def figure(sets: list[F0Set], table: dict):
         labels.append(f"{s.kind}: {s.label}" + ("" if s.f0_Hz.size else " (no squeak)"))
         y += 1
     ax.set_yticks(range(len(labels)), labels)
-    from .analysis.figures import log_axis
+    from ..report.run_figures import log_axis
 
     log_axis(ax, "x")
     ax.set_xlim(*RANGE_HZ)
@@ -225,7 +225,7 @@ def figure(sets: list[F0Set], table: dict):
 
 
 def write_comparison(sets: list[F0Set], out: Path, overwrite: bool = False) -> Path:
-    from . import files
+    from ..base import files
 
     table = compare(sets)
     words = sentences(table)
@@ -260,9 +260,9 @@ def compare_files(run_paths: list, recording_paths: list, out, *, channel: int |
                   overwrite: bool = False) -> tuple[Path, list[str]]:
     """Load the runs and recordings, compare them and write the folder ``out``; returns
     (folder, the comparison in sentences)."""
-    from . import files
-    from .audio import read_recording
-    from .results import load_result
+    from ..base import files
+    from ..sound.recordings import read_recording
+    from ..simulation.result import load_result
 
     if not run_paths and not recording_paths:
         raise SqueaklabError(f"compare: give at least one run ({name('run_paths')}) or recording "

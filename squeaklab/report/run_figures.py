@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..document import si, si_range
+from .document import si, si_range
 
 UM = 1e6
 MM = 1e3
@@ -555,7 +555,7 @@ def stability_figure(m, critical=None, run_track=None):
 
 
 def _spans(t, mask):
-    from .runs import runs
+    from ..analysis.intervals import runs
 
     step = t[1] - t[0] if t.size > 1 else 0.0
     return [(t[s], t[e - 1] + step) for s, e, on in runs(mask) if on]

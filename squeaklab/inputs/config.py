@@ -19,8 +19,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
 
-from .core.layout import CONTACT_CODES, FRICTION_CODES
-from .errors import ConfigError, SqueaklabError, name, shown
+from ..core.layout import CONTACT_CODES, FRICTION_CODES
+from ..base.errors import ConfigError, SqueaklabError, name, shown
 from .materials import MATERIALS
 
 FLOAT, INT, STR = "number", "whole number", "string"
@@ -222,7 +222,7 @@ def parse_overrides(texts) -> dict[str, Any]:
 
 
 def load_toml(path: str | Path) -> dict:
-    from .files import read_input
+    from ..base.files import read_input
 
     data = read_input(path, MAX_CONFIG_BYTES, "source", "a TOML config")
     where = f"{name('source')} {str(path)!r}"

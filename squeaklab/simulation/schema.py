@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .core import layout as L
+from ..core import layout as L
 
 DTYPE = "float64"
 SCHEMA_VERSION = 2

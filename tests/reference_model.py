@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from .parameters import derived_quantities
+from squeaklab.inputs.parameters import derived_quantities
 
 
 class ReferenceModel:

@@ -14,14 +14,14 @@ from typing import Callable, Mapping
 
 import numpy as np
 
-from . import __version__
-from .budget import check_memory
-from .config import resolve_config
-from .core import layout as L
-from .errors import IntegrationError, ParameterError
-from .gait import Gait, gait_from_config
-from .parameters import derived_quantities, model_vector
-from .results import Result
+from .. import __version__
+from ..base.budget import check_memory
+from ..inputs.config import resolve_config
+from ..core import layout as L
+from ..base.errors import IntegrationError, ParameterError
+from ..inputs.gait import Gait, gait_from_config
+from ..inputs.parameters import derived_quantities, model_vector
+from .result import Result
 from .schema import COLUMNS_PER_SAMPLE, RESULT_ARRAYS, SCHEMA_VERSION
 
 ProgressCallback = Callable[[float, float, int], None]   # (simulated s, total s, accepted steps)
@@ -137,7 +137,7 @@ def _solver_settings(cfg, t_end: float) -> np.ndarray:
 
 def _integrate(cfg, gait: Gait, start: _Start, n_out: int, progress: ProgressCallback | None):
     """Drive the compiled integrator over the run in PROGRESS_WINDOWS windows."""
-    from .core import integrate
+    from ..core import integrate
 
     fs = cfg["solver"]["sample_rate_Hz"]
     t0 = start.time_s

@@ -1,0 +1,1 @@
+"""Why and when it squeaks: linear (complex-eigenvalue) stability of steady sliding."""

@@ -1,0 +1,1 @@
+"""Sound in and out: reading recorded squeaks, writing listening WAVs of a run."""
