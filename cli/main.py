@@ -227,7 +227,7 @@ def compare_command(
     overwrite: bool = OVERWRITE_OPTION,
 ) -> None:
     """Predicted squeak f0 of runs beside recordings and published measurements."""
-    from squeaklab.analysis.compare import compare_files
+    from squeaklab.report.compare_report import compare_files
 
     path, words = compare_files(list(runs or []), list(recording), out, channel=channel,
                                 start_s=start, end_s=end, overwrite=overwrite)
@@ -254,7 +254,7 @@ def stability_command(
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Linear (complex-eigenvalue) stability of steady sliding over the gait."""
-    from squeaklab.linear.stability import stability_report
+    from squeaklab.report.stability_report import stability_report
 
     path, lines = stability_report(config, overrides=set_, out=out, points=points, run_path=run_path,
                                    find_critical=critical, target_friction=calibrate,

@@ -13,7 +13,7 @@ import pytest
 
 from squeaklab.base.errors import SqueaklabError
 from squeaklab.sweep import CriticalSearch, build_spec, run_sweep
-from squeaklab.sweep.plots import power_law
+from squeaklab.analysis.fits import power_law
 from squeaklab.sweep.spec import parse_param
 
 from clirun import assert_one_line_error, run_cli
@@ -185,7 +185,7 @@ def test_figures_are_drawn_when_no_design_squeaks_or_a_case_failed(tmp_path):
 
 
 def test_axes_show_readable_units():
-    from squeaklab.sweep.plots import axis_scale
+    from squeaklab.report.sweep_figures import axis_scale
 
     assert axis_scale("implant.head_radius_m") == (1e3, "implant.head_radius_m (mm)")
     assert axis_scale("implant.radial_clearance_m") == (1e6, "implant.radial_clearance_m (µm)")

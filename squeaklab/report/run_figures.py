@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from .document import si, si_range
+from .style import figure, log_axis, subplots
 
 UM = 1e6
 MM = 1e3
@@ -19,32 +20,6 @@ MAX_PATH_POINTS = 12_000
 SETTLING = {"color": "0.82", "lw": 0, "zorder": 0}
 PHASE_COLOURS = {"stance": "tab:red", "swing": "tab:blue", "whole": "tab:purple"}
 STICK_COLOURS = {"stick": "tab:red", "stick-slip": "tab:orange", "slip": "tab:green"}
-
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    plt.rcParams.update({"figure.dpi": 110, "font.size": 9, "axes.grid": True, "grid.alpha": 0.3,
-                         "legend.fontsize": 8, "axes.titlesize": 9, "legend.framealpha": 0.9})
-    return plt
-
-
-TICKS_PER_AXIS = 5               # each tick is five artists: fewer ticks, faster figures
-
-
-def save_figure(fig, path) -> None:
-    import matplotlib.pyplot as plt
-    from matplotlib.ticker import MaxNLocator
-
-    for ax in fig.axes:
-        for axis in (ax.xaxis, ax.yaxis):
-            if isinstance(axis.get_major_locator(), MaxNLocator):
-                axis.get_major_locator().set_params(nbins=TICKS_PER_AXIS)
-    fig.savefig(path)
-    plt.close(fig)
 
 
 def _envelope(t, y, bins: int = ENVELOPE_BINS):
@@ -94,20 +69,8 @@ def _time_axis(ax, a, label=True):
         ax.set_xlabel("time (s)")
 
 
-_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
 
 
-def log_axis(ax, which: str = "y") -> None:
-    """A log scale whose decade labels are plain text (10⁻⁶), not mathtext: parsing
-    mathtext costs a fifth of a second the first time in each process."""
-    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
-
-    axis = ax.yaxis if which == "y" else ax.xaxis
-    (ax.set_yscale if which == "y" else ax.set_xscale)("log")
-    axis.set_major_locator(LogLocator(base=10.0, numticks=12))
-    axis.set_major_formatter(FuncFormatter(
-        lambda v, _: f"10{str(int(round(np.log10(v)))).translate(_SUPERSCRIPT)}" if v > 0 else ""))
-    axis.set_minor_formatter(NullFormatter())
 
 
 def _colorbar(fig, mesh, axes, label: str, width: float = 0.013, gap: float = 0.01):
@@ -140,9 +103,8 @@ def squeak_figure(sq, title: str, run=None):
     """f0 of the sounding frames over time, coloured by gait phase, its energy-weighted
     distribution per phase, the frame level against the voicing threshold and (for a run)
     the load that decides stance and swing."""
-    plt = _plt()
     has_gait = run is not None and sq.stance is not None
-    fig = plt.figure(figsize=(11, 7.4 if has_gait else 6))
+    fig = figure(figsize=(11, 7.4 if has_gait else 6))
     rows = [2.3, 1, 1] if has_gait else [2.3, 1]
     grid = fig.add_gridspec(len(rows), 2, width_ratios=[4, 1.35], height_ratios=rows)
     ax_f0 = fig.add_subplot(grid[0, 0])
@@ -206,7 +168,7 @@ def squeak_figure(sq, title: str, run=None):
         ax_load.legend(loc="upper right")
         last = ax_load
     for ax in [ax_f0, ax_level] + ([last] if has_gait else []):
-        for a0, a1 in (_spans(tr.time_s, sq.stance) if sq.stance is not None else []):
+        for a0, a1 in (spans(tr.time_s, sq.stance) if sq.stance is not None else []):
             ax.axvspan(a0 - 0.5 * tr.hop_s, a1 - 0.5 * tr.hop_s, color=PHASE_COLOURS["stance"], alpha=0.06, lw=0)
     last.set_xlabel("time (s); stance shaded")
     ax_f0.set_xlim(float(tr.time_s[0]), float(tr.time_s[-1]))
@@ -218,8 +180,7 @@ def spectrogram_f0(spec, track, verdict, title: str, unit: str):
     """Spectrogram with the f0 track and two harmonics drawn over it, and the squeak intervals."""
     import matplotlib.patheffects as pe
 
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(11, 5))
+    fig, ax = subplots(figsize=(11, 5))
     mesh = ax.pcolormesh(spec.time_s, spec.frequency_Hz / 1e3, spec.power_dB, shading="auto",
                          cmap="magma", rasterized=True)
     outline = [pe.Stroke(linewidth=2.6, foreground="black"), pe.Normal()]
@@ -242,8 +203,7 @@ def spectrogram_f0(spec, track, verdict, title: str, unit: str):
 
 
 def spectrogram_axes(a):
-    plt = _plt()
-    fig, ax = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
+    fig, ax = subplots(3, 1, figsize=(10, 8), sharex=True)
     low = min(float(s.power_dB.min()) for s in a.axis_spectrograms)
     high = max(float(s.power_dB.max()) for s in a.axis_spectrograms)
     for i, (x, s) in enumerate(zip(ax, a.axis_spectrograms)):
@@ -263,10 +223,9 @@ def spectrogram_axes(a):
 # --- gait, paths, trajectory -------------------------------------------------------------------
 
 def gait_inputs(a):
-    plt = _plt()
     r = a.run
     t = _strided(r.time_s, 3000)
-    fig, ax = plt.subplots(3, 1, figsize=(9, 7.5), sharex=True)
+    fig, ax = subplots(3, 1, figsize=(9, 7.5), sharex=True)
     load = _strided(r.load_N, 3000)
     for i, name in enumerate("xyz"):
         ax[0].plot(t, load[:, i], label=f"load {name}")
@@ -290,9 +249,8 @@ def gait_inputs(a):
 
 
 def sliding_track(a):
-    plt = _plt()
     s = a.series
-    fig, ax = plt.subplots(1, 2, figsize=(12, 5))
+    fig, ax = subplots(1, 2, figsize=(12, 5))
     contact = _strided(s["contact"]) * MM
     ax[0].plot(contact[:, 0], contact[:, 1], lw=0.3, alpha=0.5, color="tab:red",
                label="contact point on the cup (with the vibration)")
@@ -319,9 +277,8 @@ def sliding_track(a):
 
 
 def contact_paths(a):
-    plt = _plt()
     s = a.series
-    fig, ax = plt.subplots(1, 3, figsize=(15, 5.4))
+    fig, ax = subplots(1, 3, figsize=(15, 5.4))
     # A load fixed in the cup frame (a hip simulator) puts the ideal joint's contact on one point.
     ideal_label = ("ideal joint (along the load)" if np.ptp(s["ideal"][:, :2], axis=0).max() * MM > 0.01
                    else "ideal joint: one point (the load is fixed in the cup frame)")
@@ -350,13 +307,12 @@ def contact_paths(a):
 
 
 def trajectory(a):
-    plt = _plt()
     r = a.run
     settled = r.position_m[a.settled:] * UM
     p = _strided(settled)
     planes = ((0, 1, "x", "y"), (0, 2, "x", "z"), (1, 2, "y", "z"))
     n_rows = 1 + len(a.at_s)
-    fig, ax = plt.subplots(n_rows, 3, figsize=(12, 3.6 * n_rows), squeeze=False)
+    fig, ax = subplots(n_rows, 3, figsize=(12, 3.6 * n_rows), squeeze=False)
     for col, (i, j, ni, nj) in enumerate(planes):
         ax[0, col].plot(p[:, i], p[:, j], lw=0.3, color="tab:blue")
         ax[0, col].set_title(f"head centre, {ni}–{nj} plane, settled contact")
@@ -374,11 +330,10 @@ def trajectory(a):
 # --- stick and slip ----------------------------------------------------------------------------
 
 def stick_slip(a):
-    plt = _plt()
     w = a.stick_slip
     r = a.run
     s = a.settled
-    fig, ax = plt.subplots(3, 1, figsize=(10, 8.2), sharex=True,
+    fig, ax = subplots(3, 1, figsize=(10, 8.2), sharex=True,
                            gridspec_kw={"height_ratios": [1.6, 1, 1]})
     used = len(w.duty) * int(round(w.window_s * a.vibration.sample_rate_Hz))   # whole windows
     speed = np.linalg.norm(r.sliding_velocity_m_s[s:s + used], axis=1)
@@ -422,11 +377,10 @@ def stick_slip(a):
 # --- penetration, loads ----------------------------------------------------------------------
 
 def penetration(a):
-    plt = _plt()
     r = a.run
     s = a.settled
     n = len(a.penetration_harmonics)
-    fig, ax = plt.subplots(1 + n, 2, figsize=(12, 3.4 * (1 + n)), squeeze=False)
+    fig, ax = subplots(1 + n, 2, figsize=(12, 3.4 * (1 + n)), squeeze=False)
     _band(ax[0, 0], r.time_s, r.penetration_m * UM, "tab:blue")
     _settling(ax[0, 0], a)
     _limits(ax[0, 0], r.penetration_m[s:] * UM)
@@ -466,13 +420,12 @@ def penetration(a):
 
 
 def moments_stress(a):
-    plt = _plt()
     r = a.run
     s = a.settled
     t = r.time_s[s:]
     lo, hi = a.series["moment_envelope"]
     plo, phi = a.series["pressure_envelope"]
-    fig, ax = plt.subplots(3, 1, figsize=(10, 8.4), sharex=True)
+    fig, ax = subplots(3, 1, figsize=(10, 8.4), sharex=True)
     for i, (name, colour) in enumerate(zip("xyz", ("tab:blue", "tab:orange", "tab:green"))):
         tc, low, _ = _envelope(t, lo[:, i])
         _, _, high = _envelope(t, hi[:, i])
@@ -500,61 +453,9 @@ def moments_stress(a):
 
 # --- stability ---------------------------------------------------------------------------------
 
-def stability_figure(m, critical=None, run_track=None):
-    """Growth rate and frequency of the modes over the gait, with the steady-sliding state
-    that explains them."""
-    plt = _plt()
-    fig, ax = plt.subplots(3, 1, figsize=(9, 8.4), sharex=True,
-                           gridspec_kw={"height_ratios": [1.2, 1.2, 1]})
-    t = m.time_s
-    for axis in ax:
-        for a0, a1 in _spans(t, m.unstable):
-            axis.axvspan(a0, a1, color="tab:red", alpha=0.10, lw=0)
-        for a0, a1 in _spans(t, m.divergent):
-            axis.axvspan(a0, a1, color="tab:purple", alpha=0.18, lw=0)
-    ax[0].plot(t, m.growth_rate_1_s / 1e3, color="k", lw=1.3, label="largest growth, any mode")
-    ax[0].plot(t, m.oscillatory_growth_rate_1_s / 1e3, color="tab:gray", lw=1, ls=":",
-               label="most unstable oscillatory mode")
-    ax[0].axhline(0.0, color="tab:red", lw=0.8, ls="--")
-    ax[0].set_ylabel("growth rate (1/ms)")
-    ax[0].legend(loc="center right")
-    s = m.settings
-    friction = s["friction"]
-    crit = ""
-    if critical is not None:
-        crit = (f"; critical static friction {si(critical.value)} (c_d/c_f {si(critical.dynamic_ratio)})"
-                if critical.value is not None else f"; critical friction: {critical.status}")
-    ax[0].set_title(f"Linear stability of steady sliding — c_f {friction['static']:g}, c_d "
-                    f"{friction['dynamic']:g}, support damping {si(s['support_damping_N_s_m'], 'N s/m')}\n"
-                    f"unstable over {si(100 * m.unstable.mean(), '%')} of the gait (red), non-oscillatory "
-                    f"divergence {si(100 * m.divergent.mean(), '%')} (purple){crit}")
-    frequency = np.where(m.motion == "tangential", m.frequency_Hz, np.nan)
-    ax[1].plot(t, frequency / 1e3, color="k", lw=1.3, label="most unstable oscillatory mode")
-    ax[1].plot(t, m.pendulum_frequency_Hz / 1e3, color="tab:blue", lw=1, ls="--",
-               label="pendulum √(F/(m(c+δ)))/2π, F the load")
-    if run_track is not None:
-        rt, rf = run_track
-        ax[1].plot(rt, np.asarray(rf) / 1e3, ".", ms=3, color="tab:orange", label="run: squeak f0")
-    ax[1].set_ylabel("frequency (kHz)")
-    top = np.nanmax(np.r_[m.pendulum_frequency_Hz, frequency, 1.0]) / 1e3
-    ax[1].set_ylim(0, 1.25 * top)
-    ax[1].legend(loc="upper right", ncol=3)
-    ax[2].plot(t, m.normal_force_N / 1e3, color="tab:brown", lw=1.2)
-    ax[2].set_ylabel("normal force (kN)", color="tab:brown")
-    ax[2].set_ylim(bottom=0)
-    speed = ax[2].twinx()
-    speed.plot(t, m.sliding_speed_m_s * 1e3, color="tab:green", lw=1)
-    speed.set_ylabel("sliding speed R_b|Ω×n| (mm/s)", color="tab:green")
-    speed.set_ylim(bottom=0)
-    speed.grid(False)
-    ax[2].set_xlabel("time in the gait cycle (s)")
-    ax[2].set_title("steady-sliding state")
-    ax[0].set_xlim(t[0], t[-1] + (t[1] - t[0] if t.size > 1 else 0))
-    fig.subplots_adjust(left=0.08, right=0.92, bottom=0.07, top=0.91, hspace=0.22)
-    return fig
 
 
-def _spans(t, mask):
+def spans(t, mask):
     from ..analysis.intervals import runs
 
     step = t[1] - t[0] if t.size > 1 else 0.0

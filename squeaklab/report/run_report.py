@@ -190,10 +190,10 @@ _RENDER: tuple | None = None     # (make_figure, folder) for the forked renderer
 
 
 def _render_one(key: str) -> str:
-    from .run_figures import save_figure
+    from .style import write_png
 
     make_figure, folder = _RENDER
-    save_figure(make_figure(key), folder / "figures" / f"{key}.png")
+    write_png(lambda: make_figure(key), folder / "figures" / f"{key}.png")
     return key
 
 
@@ -218,7 +218,7 @@ def render_figures(keys: list[str], make_figure, folder: Path, progress=None) ->
     _RENDER = (make_figure, folder)
     try:
         if workers > 1 and "fork" in multiprocessing.get_all_start_methods():
-            import matplotlib.pyplot  # noqa: F401  (imported once, before the fork)
+            import matplotlib.figure  # noqa: F401  (imported once, before the fork)
 
             with multiprocessing.get_context("fork").Pool(workers, initializer=_quiet_child) as pool:
                 for i, key in enumerate(pool.imap_unordered(_render_one, keys)):

@@ -1,0 +1,209 @@
+"""Figures of a sweep, drawn from its table (``summary.csv`` rows) and its fits.
+
+- ``head_size_law``: the stance, swing and dominant squeak f0 against the head radius on
+  log-log axes, with the power laws of ``analysis.fits`` and their exponents' 95 % intervals.
+- ``squeak_map``: does it squeak (colour) and the dominant f0 (numbers, contours) over the
+  first two axes; further axes are held at their first value.
+- ``critical_friction_figure``: the onset friction per design.
+- ``columns_figure``: any swept key against any result column (``squeaklab sweep-plot``).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..analysis.fits import HEAD_RADIUS, as_float, group_rows
+from .style import figure, subplots
+
+PHASE_COLOURS = {"stance": "tab:red", "swing": "tab:blue", "dominant": "k"}
+
+
+# Result columns carry their unit in the name; config keys carry it in their Field.
+COLUMN_UNITS = (("_J_per_cycle", "J/cycle"), ("_N_s_m", "N s/m"), ("_m_s", "m/s"), ("_Hz", "Hz"), ("_Pa", "Pa"),
+                ("_Nm", "N m"), ("_deg", "°"), ("_m", "m"), ("_s", "s"), ("_N", "N"))
+
+
+READABLE = {"m": (1e3, "mm"), "Hz": (1e-3, "kHz"), "Pa": (1e-6, "MPa"), "deg": (1.0, "°")}
+
+
+SMALL_LENGTHS = ("radial_clearance_m", "penetration_m")            # tens of µm
+
+
+STIFF = ("youngs_modulus_Pa",)
+
+
+def axis_scale(key: str) -> tuple[float, str]:
+    """The factor and axis label that show a config key or result column in readable units
+    (lengths in mm, clearance and penetration in µm, f0 in kHz, pressure in MPa)."""
+    from ..inputs.config import FIELDS
+
+    if key in FIELDS:
+        name, unit = key, FIELDS[key].unit
+    else:
+        suffix, unit = next(((s, u) for s, u in COLUMN_UNITS if key.endswith(s)), ("", ""))
+        name = key[: -len(suffix)] if suffix else key
+    if not unit:
+        return 1.0, key
+    factor, shown = READABLE.get(unit, (1.0, unit))
+    if key.endswith(SMALL_LENGTHS):
+        factor, shown = 1e6, "µm"
+    elif key.endswith(STIFF):
+        factor, shown = 1e-9, "GPa"
+    return factor, f"{name} ({shown})"
+
+
+def head_size_law(rows: list[dict], keys: list[str], fits: list[dict]):
+    """The squeak f0 against the head radius, with the fitted power laws (``analysis.fits``)."""
+    from matplotlib.lines import Line2D
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter, NullLocator
+
+    from ..analysis.fits import PHASE_COLUMNS
+
+    groups = group_rows(rows, keys, HEAD_RADIUS)
+    fig = figure((7.5, 5.0))
+    ax = fig.add_subplot()
+    handles, unfitted = [], []
+    markers = "osD^v<>"
+    for g, (label, members) in enumerate(groups.items()):
+        radius = np.array([as_float(r[HEAD_RADIUS]) for r in members])
+        order = np.argsort(radius)
+        suffix = "" if len(groups) == 1 else ", " + ", ".join(f"{k.split('.')[-1]} = {v}" for k, v in label)
+        marker = markers[g % len(markers)]
+        for phase, column in PHASE_COLUMNS:
+            colour = PHASE_COLOURS[phase]
+            f0 = np.array([as_float(r.get(column)) for r in members])
+            ax.plot(1e3 * radius[order], f0[order] / 1e3, marker, color=colour, ms=6)
+            fit = next((f for f in fits if f["phase"] == phase and f["group"] == dict(label)), None)
+            if fit is None:
+                if np.isfinite(f0).any():
+                    unfitted.append(f"{phase}{suffix}")
+                continue
+            grid = np.geomspace(radius.min(), radius.max(), 50)
+            lo, hi = fit["exponent_ci95"]
+            ax.plot(1e3 * grid, fit["prefactor"] * grid ** fit["exponent"] / 1e3, "-", color=colour, lw=1.2)
+            handles.append(Line2D([], [], color=colour, marker=marker, label=(
+                f"{phase}{suffix}: f ∝ R^{fit['exponent']:.2f} (95 %: {lo:.2f} to {hi:.2f})")))
+    if unfitted:
+        handles.append(Line2D([], [], ls="none", label="markers without a line: fewer than 3 head sizes "
+                              "squeak in that phase, no power law fitted"))
+    plotted = np.concatenate([np.asarray(line.get_ydata(), dtype=float) for line in ax.lines])
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    if not np.any(np.isfinite(plotted) & (plotted > 0)):
+        ax.set_ylim(0.5, 5.0)                   # nothing squeaked: an empty but labelled axis
+    # Ticks at the swept head sizes and at 1-1.2-1.5-2-2.5-3 kHz steps: a sweep never spans a decade.
+    radii_mm = sorted({1e3 * as_float(r[HEAD_RADIUS]) for r in rows if math.isfinite(as_float(r[HEAD_RADIUS]))})
+    ax.set_xticks(radii_mm[:: max(1, math.ceil(len(radii_mm) / 12))])
+    ax.yaxis.set_major_locator(LogLocator(subs=(1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0)))
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:.4g}"))
+        axis.set_minor_locator(NullLocator())
+        axis.set_minor_formatter(NullFormatter())
+    ax.set_xlabel("head radius R_b (mm), log scale")
+    ax.set_ylabel("squeak f0 (kHz), log scale")
+    ax.set_title("Squeak pitch against head size\n"
+                 "stance and swing: median f0 in each phase; dominant: energy-weighted f0", fontsize=10)
+    ax.grid(True, which="major", alpha=0.3)
+    # The legend goes under the axes, and the figure grows by its height, so it never covers data.
+    columns = 1 if len(handles) <= 5 else 2
+    legend_in = 0.2 * math.ceil(len(handles) / columns)
+    height_in = 4.6 + legend_in
+    fig.set_size_inches(7.5 if columns == 1 else 11.0, height_in)
+    if handles:
+        fig.legend(handles=handles, loc="lower center", bbox_to_anchor=(0.5, 0.01), frameon=False, fontsize=8,
+                   ncol=columns)
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=(0.75 + legend_in) / height_in, top=1 - 0.6 / height_in)
+    return fig
+
+
+def squeak_map(rows: list[dict], keys: list[str]):
+    kx, ky = keys[0], keys[1]
+    held = {k: rows[0].get(k) for k in keys[2:]} if rows else {}
+    rows = [r for r in rows if all(r.get(k) == v for k, v in held.items())]
+    xs = sorted({as_float(r[kx]) for r in rows})
+    ys = sorted({as_float(r[ky]) for r in rows})
+    state = np.full((len(ys), len(xs)), np.nan)
+    f0 = np.full((len(ys), len(xs)), np.nan)
+    for r in rows:
+        i, j = ys.index(as_float(r[ky])), xs.index(as_float(r[kx]))
+        state[i, j] = -1 if r.get("error") else float(str(r.get("squeaks")) == "True")
+        f0[i, j] = as_float(r.get("f0_dominant_Hz"))
+    fig, ax = subplots(figsize=(8, 6))
+    from matplotlib.colors import ListedColormap
+
+    # The verdict is the colour; the pitch is the contours and, legibly, each cell's number.
+    ax.pcolormesh(np.arange(len(xs) + 1), np.arange(len(ys) + 1), state,
+                  cmap=ListedColormap(["0.6", "#d5ecd5", "#f0b8b8"]), vmin=-1.5, vmax=1.5)
+    step_kHz = None
+    if len(xs) >= 2 and len(ys) >= 2 and np.isfinite(f0).sum() >= 4:
+        from matplotlib.ticker import MaxNLocator
+
+        # Unlabelled contours at a stated step: labels would land on the cells' own numbers.
+        levels = MaxNLocator(6).tick_values(np.nanmin(f0) / 1e3, np.nanmax(f0) / 1e3)
+        step_kHz = float(levels[1] - levels[0])
+        ax.contour(np.arange(len(xs)) + 0.5, np.arange(len(ys)) + 0.5, f0 / 1e3, levels=levels, colors="k",
+                   linewidths=0.8, alpha=0.6)
+    for i in range(len(ys)):
+        for j in range(len(xs)):
+            text = ("error" if state[i, j] == -1 else "silent" if state[i, j] == 0
+                    else f"{f0[i, j] / 1e3:.2f} kHz" if np.isfinite(f0[i, j]) else "squeaks")
+            ax.text(j + 0.5, i + 0.5, text, ha="center", va="center", fontsize=8,
+                    bbox={"boxstyle": "round,pad=0.2", "fc": "w", "ec": "none", "alpha": 0.8})
+    (fx, label_x), (fy, label_y) = axis_scale(kx), axis_scale(ky)
+    ax.set_xticks(np.arange(len(xs)) + 0.5, [f"{fx * v:.4g}" for v in xs])
+    ax.set_yticks(np.arange(len(ys)) + 0.5, [f"{fy * v:.4g}" for v in ys])
+    ax.set_xlabel(label_x)
+    ax.set_ylabel(label_y)
+    title = ("Does it squeak? red: squeaks, green: silent, grey: the case failed\n"
+             "dominant squeak f0 written per cell"
+             + (f"; contours every {step_kHz:g} kHz" if step_kHz else ""))
+    if held:
+        title += "\nheld: " + ", ".join(f"{k} = {v}" for k, v in held.items())
+    ax.set_title(title, fontsize=9)
+    fig.subplots_adjust(left=0.14, right=0.98, bottom=0.11, top=0.9)
+    return fig
+
+
+def critical_friction_figure(critical_rows: list[dict], keys: list[str]):
+    fig, ax = subplots(figsize=(8, 5))
+    key = keys[0]
+    factor, label = axis_scale(key)
+    x = factor * np.array([as_float(r.get(key)) for r in critical_rows])
+    y = np.array([as_float(r.get("critical_friction")) for r in critical_rows])
+    low = np.array([as_float(r.get("bracket_low")) for r in critical_rows])
+    order = np.argsort(x)
+    below = np.clip(y - low, 0, None)[order]
+    ax.errorbar(x[order], y[order], yerr=[below, np.zeros_like(below)], fmt="o-", color="k", capsize=3,
+                label="time-domain onset: squeaks at the dot, silent at the foot of its bar")
+    for r, xv in zip(critical_rows, x):
+        if r.get("critical_friction") is None:
+            ax.annotate(str(r.get("status")), (xv, 0), textcoords="offset points", xytext=(0, 8),
+                        rotation=90, fontsize=7, ha="center")
+    ax.axhspan(0.29, 0.39, color="tab:orange", alpha=0.15, label="Fan et al. 2013: onset 0.29–0.39")
+    ax.set_xlabel(label)
+    ax.set_ylabel("critical static friction μ_s")
+    ax.set_ylim(bottom=0)
+    ax.set_title("Static friction at which squeaking starts, per design")
+    ax.legend(loc="lower right")
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.11, top=0.92)
+    return fig
+
+
+def columns_figure(rows: list[dict], keys: list[str], x: str, y: str):
+    """``y`` against ``x`` (columns of summary.csv), one line per combination of the other
+    swept keys in ``keys``."""
+    fig, ax = subplots(figsize=(8, 5))
+    (fx, label_x), (fy, label_y) = axis_scale(x), axis_scale(y)
+    for label, members in group_rows(rows, keys, x).items():
+        xv = np.array([as_float(r[x]) for r in members])
+        yv = np.array([as_float(r[y]) if r[y] not in ("True", "False") else float(r[y] == "True") for r in members])
+        order = np.argsort(xv)
+        ax.plot(fx * xv[order], fy * yv[order], "o-", label=", ".join(f"{k} = {v}" for k, v in label) or None)
+    ax.set_xlabel(label_x)
+    ax.set_ylabel(label_y)
+    if any(line.get_label() and not line.get_label().startswith("_") for line in ax.lines):
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, fontsize=8)
+        fig.subplots_adjust(right=0.68)
+    ax.set_title(f"{y} against {x}")
+    return fig
