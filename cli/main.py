@@ -110,13 +110,13 @@ def simulate_command(
     from squeaklab.sound.listening import check_wav_target, default_wav_path
 
     cfg = resolve_config(config, set_)
-    gait = gait_from_config(cfg["gait"])    # a bad gait file fails before any compile
+    gait = gait_from_config(cfg.gait)    # a bad gait file fails before any compile
     path = files.output_path(out, DEFAULT_RUN)
-    inputs = [config, cfg["gait"]["file"] or None]
+    inputs = [config, cfg.gait.file or None]
     files.check_output(path, overwrite=overwrite, inputs=inputs, suffixes=(".npz",))
     if wav:
         check_wav_target(default_wav_path(path), overwrite, inputs)
-        duration = cfg["gait"]["cycles"] * gait.period_s
+        duration = cfg.gait.cycles * gait.period_s
         if duration < MIN_WAV_RUN_S:
             raise SqueaklabError(f"--wav: a {duration:g} s run is too short to listen to; it needs at "
                                  f"least {MIN_WAV_RUN_S:g} s (gait.cycles x gait.period_s)")

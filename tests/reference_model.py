@@ -10,23 +10,23 @@ import math
 
 import numpy as np
 
-from squeaklab.inputs.parameters import derived_quantities
+from squeaklab.inputs.parameters import derive
 
 
 class ReferenceModel:
     """``f(t, y)`` of eq. 31 for a fixed delta-dot(-) (a window inside one contact)."""
 
-    def __init__(self, cfg: dict, forcing_table: np.ndarray, knots_per_s: float,
+    def __init__(self, cfg, forcing_table: np.ndarray, knots_per_s: float,
                  impact_velocity_m_s: float):
-        d = derived_quantities(cfg)
-        self.mass = d["head_mass_kg"]
-        self.stiffness = d["contact_stiffness_N_m1_5"]
-        self.head_radius = cfg["implant"]["head_radius_m"]
-        self.clearance = cfg["implant"]["radial_clearance_m"]
-        self.gravity = -cfg["gait"]["gravity_m_s2"]
-        self.contact = cfg["contact"]
-        self.friction = cfg["friction"]
-        self.support_damping = cfg["support"]["damping_N_s_m"]
+        d = derive(cfg)
+        self.mass = d.head_mass_kg
+        self.stiffness = d.contact_stiffness_N_m1_5
+        self.head_radius = cfg.implant.head_radius_m
+        self.clearance = cfg.implant.radial_clearance_m
+        self.gravity = -cfg.gait.gravity_m_s2
+        self.contact = cfg.contact.as_dict()
+        self.friction = cfg.friction.as_dict()
+        self.support_damping = cfg.support.damping_N_s_m
         self.table = forcing_table
         self.knots_per_s = knots_per_s
         self.impact_velocity = impact_velocity_m_s

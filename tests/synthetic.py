@@ -3,7 +3,7 @@ import numpy as np
 
 import squeaklab
 from squeaklab.inputs.config import resolve_config
-from squeaklab.inputs.parameters import derived_quantities
+from squeaklab.inputs.parameters import derive
 from squeaklab.simulation.result import Result
 from squeaklab.simulation.schema import RESULT_ARRAYS, SCHEMA_VERSION
 
@@ -19,11 +19,10 @@ def synthetic_result(time_s, config=None, **arrays) -> Result:
     full["impact_velocity_m_s"][:] = 0.5
     full["time_s"] = t
     full.update({k: np.asarray(v, dtype=float) for k, v in arrays.items()})
-    cfg = resolve_config(config)
     fs = float(round(1.0 / np.median(np.diff(t))))
-    cfg["solver"]["sample_rate_Hz"] = fs
+    cfg = resolve_config(config, {"solver.sample_rate_Hz": fs})
     metadata = {"squeaklab_version": squeaklab.__version__, "schema_version": SCHEMA_VERSION,
-                "config": cfg, "derived": derived_quantities(cfg), "sample_rate_Hz": fs,
+                "config": cfg.as_dict(), "derived": derive(cfg).as_dict(), "sample_rate_Hz": fs,
                 "start_time_s": float(t[0]), "duration_s": float(t[-1] - t[0]), "complete": True,
                 "gait": {"name": "synthetic", "load_frame": "cup", "period_s": float(t[-1] - t[0])},
                 "accepted_steps": 0, "contact_onsets": 0}

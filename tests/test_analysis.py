@@ -10,7 +10,7 @@ from squeaklab.analysis import track_f0
 from squeaklab.analysis.filters import butter_sos, running_min_max, sosfiltfilt
 from squeaklab.analysis.harmonics import harmonic_analysis
 from squeaklab.analysis.spectral import spectrogram, spectrograms
-from squeaklab.analysis.squeak import analyse_run_squeak, squeak_summary, weighted_median
+from squeaklab.analysis.squeak import analyze_run_squeak, squeak_summary, weighted_median
 from squeaklab.analysis.stickslip import phase_fractions, stick_slip_windows
 from squeaklab.analysis.verdict import squeak_verdict
 from squeaklab.analysis.vibration import principal_axis, settled_index, vibration_of_run
@@ -125,7 +125,7 @@ def test_pitch_and_verdict_do_not_depend_on_the_frame_orientation(default_run):
     rotation = _rotation()
     rotated = squeaklab.Result({k: (v @ rotation.T if v.ndim == 2 else v) for k, v in default_run.arrays.items()},
                                default_run.metadata)
-    a, b = analyse_run_squeak(default_run), analyse_run_squeak(rotated)
+    a, b = analyze_run_squeak(default_run), analyze_run_squeak(rotated)
     both = a.track.voiced & b.track.voiced
     assert both.sum() > 90 and np.array_equal(a.track.voiced, b.track.voiced)
     assert np.median(np.abs(cents(a.track.f0_Hz[both], b.track.f0_Hz[both]))) <= 1.0
@@ -134,14 +134,14 @@ def test_pitch_and_verdict_do_not_depend_on_the_frame_orientation(default_run):
 
 
 def test_default_run_is_voiced_over_the_settled_contact(default_run):
-    sq = analyse_run_squeak(default_run)
+    sq = analyze_run_squeak(default_run)
     settled = default_run.time_s[-1] - vibration_of_run(default_run).start_s
     assert sq.track.voiced.sum() * sq.track.hop_s >= 0.95 * settled
     assert sq.summary.squeaks and 400 <= sq.summary.whole.f0_dominant_Hz <= 7500   # Walter et al.
 
 
 def test_frictionless_run_is_silent_and_draws_no_f0_line():
-    sq = analyse_run_squeak(squeaklab.simulate({"friction": {"law": "none"}}))
+    sq = analyze_run_squeak(squeaklab.simulate({"friction": {"law": "none"}}))
     assert sq.track.voiced.mean() <= 0.01
     assert not np.any(np.isfinite(sq.track.f0_Hz)) and not sq.summary.squeaks
 
@@ -211,7 +211,7 @@ def test_squeak_summary_per_gait_phase():
     # energy: stance is 20 dB louder, so the whole-cycle dominant f0 is the stance pitch,
     # while the plain median sits in the larger share of frames
     assert s.whole.f0_dominant_Hz == pytest.approx(2500, rel=1e-3)
-    row = s.row()
+    row = s.row().as_dict()
     assert row["f0_stance_Hz"] == s.stance.f0_median_Hz and row["squeaks"] is True
 
 

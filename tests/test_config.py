@@ -17,9 +17,9 @@ def test_printed_default_config_is_the_default():
 
 
 def test_material_preset_fills_properties_unless_overridden():
-    alumina = resolve_config({"implant": {"material": "biolox-forte"}})["implant"]
+    alumina = resolve_config({"implant": {"material": "biolox-forte"}}).implant.as_dict()
     assert (alumina["youngs_modulus_Pa"], alumina["density_kg_m3"]) == (380e9, 3970.0)
-    own = resolve_config(overrides=["implant.youngs_modulus_Pa=300e9"])["implant"]
+    own = resolve_config(overrides=["implant.youngs_modulus_Pa=300e9"]).implant.as_dict()
     assert own["youngs_modulus_Pa"] == 300e9 and own["poisson_ratio"] == 0.23
 
 
@@ -28,7 +28,7 @@ def test_overrides_parse_as_toml_values_or_bare_strings():
     assert parse_override("gait.preset=walking") == ("gait.preset", "walking")
     assert parse_override("gait.cycles = 3") == ("gait.cycles", 3)
     cfg = resolve_config(overrides=["gait.cycles=2", "friction.law=coulomb"])
-    assert cfg["gait"]["cycles"] == 2 and cfg["friction"]["law"] == "coulomb"
+    assert cfg.gait.cycles == 2 and cfg.friction.law == "coulomb"
 
 
 NUMERIC = [f for f in SCHEMA if f.kind in (FLOAT, INT)]
@@ -78,7 +78,7 @@ def test_bad_values_name_field_value_and_what_is_allowed(override, fragment):
 
 def test_static_below_dynamic_is_fine_for_coulomb():
     cfg = resolve_config(overrides=["friction.law=coulomb", "friction.static=0.05"])
-    assert cfg["friction"]["static"] == 0.05
+    assert cfg.friction.static == 0.05
 
 
 def test_a_key_given_twice_is_refused_and_a_newline_is_escaped():

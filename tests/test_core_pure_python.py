@@ -43,8 +43,8 @@ def strict(cfg, t_end):
     settings[L.SET_MIN_STEP_S] = 1e-3
     return settings
 
-def poisoned(cfg):
-    model = saved_model(cfg)
+def poisoned(cfg, derived=None):
+    model = saved_model(cfg, derived)
     model[L.GRAVITY_M_S2] = float("nan")               # every acceleration becomes NaN
     return model
 

@@ -102,7 +102,7 @@ def write_csv(path, gait: Gait, rows=50, columns=GAIT_COLUMNS, mutate=None):
 def test_csv_gait_reproduces_the_preset(tmp_path):
     preset = preset_gait("iso14242-1")
     path = write_csv(tmp_path / "iso.csv", preset, rows=401)
-    gait = gait_from_config({**resolve_config()["gait"], "file": str(path), "load_frame": "cup"})
+    gait = gait_from_config(resolve_config(overrides={"gait.file": str(path), "gait.load_frame": "cup"}).gait)
     t = np.linspace(0, 1, 97)
     assert np.allclose(gait.load_cup_N(t), preset.load_cup_N(t), rtol=0.02, atol=20.0)
     assert np.allclose(gait.angles(t), preset.angles(t), atol=0.01)
@@ -135,10 +135,12 @@ def test_bad_gait_files_are_refused_with_a_reason(tmp_path, columns, mutate, mes
 
 def test_gait_file_needs_a_load_frame_and_a_matching_period(tmp_path):
     path = write_csv(tmp_path / "g.csv", preset_gait("iso14242-1", period_s=1.2))
-    gait_cfg = {**resolve_config()["gait"], "file": str(path)}
+    def gait_section(**more):
+        return resolve_config(overrides={"gait.file": str(path), **{f"gait.{k}": v for k, v in more.items()}}).gait
+
     with pytest.raises(ConfigError, match="gait.load_frame"):
-        gait_from_config(gait_cfg)
+        gait_from_config(gait_section())
     with pytest.raises(ConfigError, match="covers 1.2 s"):
-        gait_from_config({**gait_cfg, "load_frame": "cup"})
-    gait = gait_from_config({**gait_cfg, "load_frame": "femur", "period_s": 1.2})
+        gait_from_config(gait_section(load_frame="cup"))
+    gait = gait_from_config(gait_section(load_frame="femur", period_s=1.2))
     assert gait.period_s == pytest.approx(1.2) and gait.load_frame == "femur"

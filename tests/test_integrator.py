@@ -33,7 +33,7 @@ def stance_start():
 def test_reference_rhs_is_the_same_model(stance_start):
     """The independent plain-Python model and the compiled one agree on f(t, y)."""
     cfg, y0, impact = stance_start
-    table, knots_per_s = gait_from_config(cfg["gait"]).forcing_table()
+    table, knots_per_s = gait_from_config(cfg.gait).forcing_table()
     model = model_vector(cfg)
     reference = ReferenceModel(cfg, table, knots_per_s, impact)
     rng = np.random.default_rng(7)
@@ -48,7 +48,7 @@ def test_reference_rhs_is_the_same_model(stance_start):
 @pytest.mark.parametrize("rtol, atol_p, atol_v", [(1e-6, 1e-10, 1e-6), (1e-9, 1e-13, 1e-9)])
 def test_compiled_integrator_agrees_with_scipy_rk45(stance_start, rtol, atol_p, atol_v):
     cfg, y0, impact = stance_start
-    table, knots_per_s = gait_from_config(cfg["gait"]).forcing_table()
+    table, knots_per_s = gait_from_config(cfg.gait).forcing_table()
     model = model_vector(cfg)
 
     def rhs(t, y):
@@ -65,7 +65,7 @@ def test_compiled_integrator_agrees_with_scipy_rk45(stance_start, rtol, atol_p, 
                              start_time_s=WINDOW_START_S, duration_s=WINDOW_S)
     assert sol.status == 0 and run.metadata["contact_onsets"] == 0
     position = sol.sol(run.time_s)[:3].T
-    penetration = np.linalg.norm(position, axis=1) - cfg["implant"]["radial_clearance_m"]
+    penetration = np.linalg.norm(position, axis=1) - cfg.implant.radial_clearance_m
     assert np.abs(penetration - run.penetration_m).max() < 0.01 * run.penetration_m.mean()
     if rtol <= 1e-9:
         # both converge to the same trajectory: within 100x the per-step tolerance after

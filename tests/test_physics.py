@@ -8,7 +8,7 @@ from scipy.integrate import solve_ivp
 import squeaklab
 from squeaklab import Gait
 from squeaklab.inputs.config import resolve_config
-from squeaklab.simulation.driver import derived_quantities
+from squeaklab.inputs.parameters import derive
 
 from conftest import HEAD_28MM, angle_deg, with_sections
 
@@ -16,7 +16,7 @@ G = 9.81
 
 
 def derived(cfg):
-    return derived_quantities(resolve_config(cfg))
+    return derive(resolve_config(cfg)).as_dict()
 
 
 def test_stiffness_and_mass_of_the_28mm_head():
@@ -77,10 +77,10 @@ def test_small_tangential_oscillation_is_a_pendulum_of_length_c_plus_delta():
 def _rebound_ratio_reference(cfg, impact_speed):
     """Independent 1-D impact of the same law with scipy DOP853."""
     r = resolve_config(cfg)
-    d = derived_quantities(r)
-    e = r["contact"]["restitution"]
+    d = derive(r).as_dict()
+    e = r.contact.restitution
     hysteresis = {"hertz": 0.0, "lankarani-nikravesh": 0.75 * (1 - e * e),
-                  "hunt-crossley": 1.5 * (1 - e), "flores": 8 * (1 - e) / (5 * e)}[r["contact"]["model"]]
+                  "hunt-crossley": 1.5 * (1 - e), "flores": 8 * (1 - e) / (5 * e)}[r.contact.model]
     k, m = d["contact_stiffness_N_m1_5"], d["head_mass_kg"]
 
     def rhs(_, s):

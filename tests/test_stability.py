@@ -9,7 +9,7 @@ import squeaklab
 from squeaklab import Gait, core
 from squeaklab.inputs.config import resolve_config
 from squeaklab.linear.stability import calibrate_damping, critical_friction, stability
-from squeaklab.inputs.parameters import derived_quantities, model_vector
+from squeaklab.inputs.parameters import derive, model_vector
 
 from clirun import assert_one_line_error, run_cli
 
@@ -27,7 +27,7 @@ def with_friction(**friction):
 
 def hertz_numbers(cfg):
     """Static penetration under LOAD_N, pendulum and Hertz normal frequencies (analytic)."""
-    d = derived_quantities(resolve_config(cfg))
+    d = derive(resolve_config(cfg)).as_dict()
     m, k, c = d["head_mass_kg"], d["contact_stiffness_N_m1_5"], cfg.get("implant", {}).get(
         "radial_clearance_m", 50e-6)
     return m, k, c
@@ -79,7 +79,7 @@ def test_equilibrium_leans_by_the_friction_angle_and_balances_the_load():
     table, knots_per_s = STEADY.forcing_table()
     dydt = np.empty(6)
     core.derivative(0.0, y, 0.5, model_vector(resolve_config(cfg)), table, knots_per_s, dydt)
-    mass = derived_quantities(resolve_config(cfg))["head_mass_kg"]
+    mass = derive(resolve_config(cfg)).head_mass_kg
     assert np.abs(dydt[3:]).max() * mass < 1e-9 * LOAD_N   # at rest: forces balance
 
 
@@ -171,7 +171,7 @@ def test_calibrated_damping_puts_the_onset_at_the_target():
     cal = calibrate_damping(0.30)
     assert cal.critical.value == pytest.approx(0.30, abs=2e-3)
     assert 1e3 < cal.damping_N_s_m < 1e5
-    mass = derived_quantities(resolve_config())["head_mass_kg"]
+    mass = derive(resolve_config()).head_mass_kg
     assert cal.modal_damping_ratio == pytest.approx(
         cal.damping_N_s_m / (2 * mass * 2 * math.pi * cal.pendulum_frequency_Hz))
 

@@ -246,7 +246,7 @@ def test_derived_values_follow_the_swept_keys():
     """Sweeping the head radius or the material must re-derive the solid head's mass and the
     material's properties for each case (a resolved base would keep those of the base)."""
     spec = build_spec(params=["implant.head_radius_m=0.014,0.020", "implant.material=biolox-delta,biolox-forte"])
-    by_setting = {(c.settings["implant.head_radius_m"], c.settings["implant.material"]): c.config["implant"]
+    by_setting = {(c.settings["implant.head_radius_m"], c.settings["implant.material"]): c.config.implant.as_dict()
                   for c in spec.cases()}
     assert by_setting[(0.014, "biolox-delta")]["head_mass_kg"] == pytest.approx(0.0502, abs=5e-5)
     assert by_setting[(0.020, "biolox-delta")]["head_mass_kg"] == pytest.approx(4370 * 4 / 3 * math.pi * 0.02**3)

@@ -39,7 +39,7 @@ def _mark_harmonics(f0, bin_hz, lo_bin, hi_bin, match_tolerance, lobe_bins, mark
 
 
 @kernel
-def analyse_frames(power, bin_hz, fmin_hz, fmax_hz, prominence_db, match_tolerance,
+def analyze_frames(power, bin_hz, fmin_hz, fmax_hz, prominence_db, match_tolerance,
                    lobe_bins, f0_out, prominence_out, share_out):
     """For each row of ``power`` (|X|^2 of a zero-padded Hann frame, summed over channels):
     the fundamental f0 (nan if no harmonic candidate), the prominence of its strongest

@@ -42,14 +42,14 @@ def _sounding(sq, label: str, kind: str, note: str = "") -> F0Set:
 
 
 def f0_of_run(run, label: str) -> F0Set:
-    from .squeak import analyse_run_squeak
+    from .squeak import analyze_run_squeak
 
-    return _sounding(analyse_run_squeak(run), label, "run")
+    return _sounding(analyze_run_squeak(run), label, "run")
 
 
 def f0_of_recording(recording, label: str, start_s: float | None = None,
                     end_s: float | None = None) -> F0Set:
-    from .squeak import analyse_squeak
+    from .squeak import analyze_squeak
 
     fs = recording.sample_rate_Hz
     duration = recording.signal.size / fs
@@ -63,7 +63,7 @@ def f0_of_recording(recording, label: str, start_s: float | None = None,
     piece = recording.signal[int(round(start * fs)):int(round(end * fs))]
     note = (f"{100 * recording.clipped_fraction:.3g} % of samples clipped"
             if recording.clipped_fraction else "")
-    return _sounding(analyse_squeak(piece, fs, "FS", t0=start), label, "recording", note)
+    return _sounding(analyze_squeak(piece, fs, "FS", t0=start), label, "recording", note)
 
 
 def histogram(f0_Hz: np.ndarray) -> np.ndarray:
@@ -113,7 +113,7 @@ def compare(sets: list[F0Set]) -> dict:
                "p5_Hz": float(np.percentile(f, 5)) if f.size else float("nan"),
                "p95_Hz": float(np.percentile(f, 95)) if f.size else float("nan"),
                "note": s.note,
-               "phases": s.summary.row() if s.summary is not None else {}}
+               "phases": s.summary.row().as_dict() if s.summary is not None else {}}
         if s.kind == "run":
             row["literature"] = {m.key: {"fraction_inside": fraction_inside(f, m),
                                          "verdict": _words_inside(fraction_inside(f, m))}

@@ -23,6 +23,12 @@ class Harmonics:
     time_s: np.ndarray               # the window's samples, detrended, for plotting
     detrended: np.ndarray            # (n,) or (n, channels)
 
+    def as_dict(self) -> dict:
+        """The numbers (not the window's samples), for summary.json."""
+        return {"at_s": self.at_s, "window_s": self.window_s, "fundamental_Hz": self.fundamental_Hz,
+                "amplitudes": [None if not np.isfinite(a) else float(a) for a in self.amplitudes],
+                "thd": self.thd}
+
 
 def harmonic_analysis(time_s, signal, at_s: float, window_s: float = WINDOW_S,
                       n_harmonics: int = N_HARMONICS, fmin: float = 300.0,
@@ -43,7 +49,7 @@ def harmonic_analysis(time_s, signal, at_s: float, window_s: float = WINDOW_S,
     >>> round(h.fundamental_Hz), round(1e9 * h.amplitudes[0])
     (2800, 100)
     """
-    from ._pitch_core import analyse_frames
+    from ._pitch_core import analyze_frames
 
     t = np.asarray(time_s, dtype=float)
     x = np.asarray(signal, dtype=float)
@@ -64,7 +70,7 @@ def harmonic_analysis(time_s, signal, at_s: float, window_s: float = WINDOW_S,
     spectrum = np.fft.rfft(detrended * np.hanning(detrended.shape[0])[:, None], n=n_fft, axis=0)
     power = np.sum(spectrum.real ** 2 + spectrum.imag ** 2, axis=1)[None, :]
     f0, prominence, share = np.empty(1), np.empty(1), np.empty(1)
-    analyse_frames(power, fs / n_fft, fmin, min(fmax, 0.45 * fs), 15.0, 0.03, 8, f0, prominence, share)
+    analyze_frames(power, fs / n_fft, fmin, min(fmax, 0.45 * fs), 15.0, 0.03, 8, f0, prominence, share)
     amplitudes = np.full(n_harmonics, np.nan)
     thd = np.nan
     if np.isfinite(f0[0]):

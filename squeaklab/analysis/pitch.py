@@ -77,10 +77,10 @@ def _frame_levels(x: np.ndarray, centres: np.ndarray, n: int) -> np.ndarray:
     return np.sqrt((energy[hi] - energy[lo]) / np.maximum(hi - lo, 1))
 
 
-def _analyse(x: np.ndarray, centres: np.ndarray, n: int, fs: float, fmin: float, fmax: float,
+def _analyze(x: np.ndarray, centres: np.ndarray, n: int, fs: float, fmin: float, fmax: float,
              peak_db: float, match_tolerance: float):
     """f0, local prominence and tonal share of Hann frames of length n centred at ``centres``."""
-    from ._pitch_core import analyse_frames
+    from ._pitch_core import analyze_frames
 
     padded = np.pad(x, ((n // 2, n // 2), (0, 0)))
     window = np.hanning(n)[:, None]
@@ -93,7 +93,7 @@ def _analyse(x: np.ndarray, centres: np.ndarray, n: int, fs: float, fmin: float,
         block = block - block.mean(axis=1, keepdims=True)
         spectrum = np.fft.rfft(block * window, n=n_fft, axis=1)
         power = np.sum(spectrum.real ** 2 + spectrum.imag ** 2, axis=2)
-        analyse_frames(power, fs / n_fft, fmin, fmax, peak_db, match_tolerance, 2 * ZERO_PAD,
+        analyze_frames(power, fs / n_fft, fmin, fmax, peak_db, match_tolerance, 2 * ZERO_PAD,
                        f0[i:i + FFT_BLOCK], prominence[i:i + FFT_BLOCK], share[i:i + FFT_BLOCK])
     return f0, prominence, share
 
@@ -148,10 +148,10 @@ def track_f0(signal, fs: float, fmin: float = 300.0, fmax: float = 8000.0, *,
     n = frame_length_for(fs)
     hop = max(1, int(round(hop_s * fs)))
     centres = np.arange(0, x.shape[0], hop)
-    f0, prominence, share = _analyse(x, centres, n, fs, fmin, fmax, peak_db, match_tolerance)
+    f0, prominence, share = _analyze(x, centres, n, fs, fmin, fmax, peak_db, match_tolerance)
     # a fast glide smears a long frame's harmonics into chirps; a frame a quarter as long
     # sees lines there: keep, per frame, the length whose line stands out more
-    short = _analyse(x, centres, n // SHORT_FRAME_DIVISOR, fs, max(fmin, SHORT_FRAME_FMIN_HZ),
+    short = _analyze(x, centres, n // SHORT_FRAME_DIVISOR, fs, max(fmin, SHORT_FRAME_FMIN_HZ),
                      fmax, peak_db, match_tolerance)
     better = np.isfinite(short[0]) & (short[1] > prominence)
     f0, prominence, share = (np.where(better, a, b) for a, b in zip(short, (f0, prominence, share)))

@@ -22,6 +22,7 @@ import numpy as np
 
 from .bands import squeak_f0_band
 from .pitch import F0Track, track_f0
+from .section import Section
 from .verdict import MIN_LEVEL_BY_UNIT, Verdict, squeak_verdict
 
 STANCE_LOAD_FRACTION = 0.25
@@ -46,6 +47,24 @@ class PhaseSqueak:
 
 
 @dataclass(frozen=True)
+class SqueakRow(Section):
+    """The squeak answer as the flat numbers a sweep tabulates (SI units); the per-phase
+    fields are None for a recording (no gait), nan for a phase that does not sound."""
+    squeaks: bool
+    f0_median_Hz: float
+    f0_stance_Hz: float | None
+    f0_swing_Hz: float | None
+    f0_dominant_Hz: float
+    f0_dominant_stance_Hz: float | None
+    f0_dominant_swing_Hz: float | None
+    sounding_s: float
+    sounding_stance_s: float | None
+    sounding_swing_s: float | None
+    f0_p5_Hz: float
+    f0_p95_Hz: float
+
+
+@dataclass(frozen=True)
 class SqueakSummary:
     """Whole-cycle verdict and per-phase numbers (``stance``/``swing`` are None for a
     recording, which has no gait)."""
@@ -61,17 +80,19 @@ class SqueakSummary:
     def phases(self) -> list[PhaseSqueak]:
         return [p for p in (self.whole, self.stance, self.swing) if p is not None]
 
-    def row(self) -> dict:
+    def row(self) -> SqueakRow:
         """The flat numbers a sweep tabulates (SI units)."""
-        out = {"squeaks": self.squeaks, "sounding_s": self.whole.sounding_s,
-               "f0_median_Hz": self.whole.f0_median_Hz, "f0_p5_Hz": self.whole.f0_p5_Hz,
-               "f0_p95_Hz": self.whole.f0_p95_Hz, "f0_dominant_Hz": self.whole.f0_dominant_Hz}
-        for phase in (self.stance, self.swing):
-            if phase is not None:
-                out[f"f0_{phase.phase}_Hz"] = phase.f0_median_Hz
-                out[f"f0_dominant_{phase.phase}_Hz"] = phase.f0_dominant_Hz
-                out[f"sounding_{phase.phase}_s"] = phase.sounding_s
-        return out
+        def of(phase: PhaseSqueak | None, name: str):
+            return None if phase is None else getattr(phase, name)
+
+        w, stance, swing = self.whole, self.stance, self.swing
+        return SqueakRow(
+            squeaks=self.squeaks, f0_median_Hz=w.f0_median_Hz,
+            f0_stance_Hz=of(stance, "f0_median_Hz"), f0_swing_Hz=of(swing, "f0_median_Hz"),
+            f0_dominant_Hz=w.f0_dominant_Hz, f0_dominant_stance_Hz=of(stance, "f0_dominant_Hz"),
+            f0_dominant_swing_Hz=of(swing, "f0_dominant_Hz"), sounding_s=w.sounding_s,
+            sounding_stance_s=of(stance, "sounding_s"), sounding_swing_s=of(swing, "sounding_s"),
+            f0_p5_Hz=w.f0_p5_Hz, f0_p95_Hz=w.f0_p95_Hz)
 
     def as_dict(self) -> dict:
         return {"squeaks": self.squeaks, "unit": self.unit, "intervals_s": [list(i) for i in self.intervals_s],
@@ -132,7 +153,7 @@ def summarize(track: F0Track, verdict: Verdict, unit: str, stance: np.ndarray | 
                          stance_threshold_N, rule)
 
 
-def analyse_squeak(signal, fs: float, unit: str, t0: float = 0.0, run=None) -> SqueakAnalysis:
+def analyze_squeak(signal, fs: float, unit: str, t0: float = 0.0, run=None) -> SqueakAnalysis:
     """Track, judge and summarise ``signal`` (N,) or (N, channels) starting at time ``t0``;
     with ``run`` (its Result) the frames are also split into stance and swing."""
     fmin, fmax = squeak_f0_band(fs)
@@ -143,12 +164,12 @@ def analyse_squeak(signal, fs: float, unit: str, t0: float = 0.0, run=None) -> S
     return SqueakAnalysis(track, verdict, summarize(track, verdict, unit, stance, threshold), stance)
 
 
-def analyse_run_squeak(run, vibration=None) -> SqueakAnalysis:
+def analyze_run_squeak(run, vibration=None) -> SqueakAnalysis:
     """The squeak of a run: its settled, high-passed head acceleration on all three axes."""
     from .vibration import vibration_of_run
 
     vibration = vibration if vibration is not None else vibration_of_run(run)
-    return analyse_squeak(vibration.acceleration_m_s2, vibration.sample_rate_Hz, "m/s²",
+    return analyze_squeak(vibration.acceleration_m_s2, vibration.sample_rate_Hz, "m/s²",
                           vibration.start_s, run)
 
 
@@ -161,4 +182,4 @@ def squeak_summary(run) -> SqueakSummary:
     >>> s.squeaks, s.whole.sounding_s
     (False, 0.0)
     """
-    return analyse_run_squeak(run).summary
+    return analyze_run_squeak(run).summary

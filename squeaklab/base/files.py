@@ -327,7 +327,10 @@ def write_folder(path: str | Path, fill: Callable[[Path], None], *,
 # --- JSON ----------------------------------------------------------------------------------
 
 def json_ready(value):
-    """Plain JSON types: numpy scalars and arrays converted, NaN and inf as null."""
+    """Plain JSON types: numpy scalars and arrays converted, NaN and inf as null, typed
+    results and configs by their ``as_dict()``."""
+    if callable(getattr(value, "as_dict", None)):
+        return json_ready(value.as_dict())
     if isinstance(value, dict):
         return {str(k): json_ready(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):

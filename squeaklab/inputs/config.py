@@ -14,13 +14,14 @@ from __future__ import annotations
 
 import difflib
 import math
+import numbers
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, make_dataclass
 from pathlib import Path
 from typing import Any, Mapping
 
 from ..core.layout import CONTACT_CODES, FRICTION_CODES
-from ..base.errors import ConfigError, SqueaklabError, name, shown
+from ..base.errors import ConfigError, ParameterError, SqueaklabError, name, shown
 from .materials import MATERIALS
 
 FLOAT, INT, STR = "number", "whole number", "string"
@@ -43,12 +44,12 @@ class Field:
 
     @property
     def name(self) -> str:
-        return f"{self.section}.{self.key}"
+        return f"{self.section}.{self.key}" if self.section else self.key
 
     @property
     def allowed(self) -> str:
         if self.choices:
-            return f"must be one of {', '.join(self.choices)}"
+            return f"must be one of {', '.join(map(str, self.choices))}"
         if self.low is None:
             return f"must be a {self.kind}"
         lo = "(" if self.open_low else "["
@@ -174,9 +175,9 @@ def suggest_key(key: str) -> str:
 
 def _coerce(field: Field, value):
     if field.kind in (FLOAT, INT):
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
             raise ConfigError(field.name, value, f"{field.allowed}, not a {type(value).__name__}")
-        if field.kind == INT and not isinstance(value, int):
+        if field.kind == INT and not isinstance(value, numbers.Integral):
             raise ConfigError(field.name, value, field.allowed)
         try:
             number = float(value)
@@ -184,7 +185,7 @@ def _coerce(field: Field, value):
             raise ConfigError(field.name, value, field.allowed) from None
         if not math.isfinite(number) or not field.in_range(number):
             raise ConfigError(field.name, value, field.allowed)
-        return value if field.kind == INT else number
+        return int(value) if field.kind == INT else number
     if not isinstance(value, str):
         raise ConfigError(field.name, value, "must be a string")
     if field.choices and value not in field.choices:
@@ -249,17 +250,82 @@ def _flatten(user: Mapping) -> dict[str, Any]:
     return flat
 
 
-def resolve_config(source: str | Path | Mapping | None = None,
-                   overrides: list[str] | Mapping[str, Any] | None = None) -> dict:
-    """The complete, validated config from a TOML path or dict plus overrides.
+class _ConfigSection:
+    """Behaviour shared by the generated section classes (``Config.implant`` etc.)."""
 
-    Derived defaults (material properties, solid-head mass) are filled in, so the result
-    says exactly what a run used.
+    def as_dict(self) -> dict:
+        return dict(self.__dict__)
 
+
+def _section_class(section: str) -> type:
+    cls = make_dataclass(f"{section.title()}Config", [f.key for f in SCHEMA if f.section == section],
+                         bases=(_ConfigSection,), frozen=True)
+    cls.__module__ = __name__
+    cls.__doc__ = f"The [{section}] section of a resolved config (fields: see ``squeaklab config``)."
+    return cls
+
+
+SECTION_CLASSES: dict[str, type] = {section: _section_class(section) for section in SECTIONS}
+globals().update({cls.__name__: cls for cls in SECTION_CLASSES.values()})   # picklable by name
+
+
+@dataclass(frozen=True)
+class _ConfigBase:
+    def as_dict(self) -> dict:
+        """``{section: {key: value}}``, plain data (what a result file stores)."""
+        return {section: getattr(self, section).as_dict() for section in SECTIONS}
+
+    def identity(self) -> dict:
+        """The part that determines the result (no run-only sections): what sweeps hash."""
+        return {s: getattr(self, s).as_dict() for s in SECTIONS if s not in RUN_ONLY_SECTIONS}
+
+    def value(self, key: str):
+        """The value of ``section.key``."""
+        section, _, leaf = key.partition(".")
+        return getattr(getattr(self, section), leaf)
+
+    def with_values(self, changes: Mapping[str, Any]) -> "Config":
+        """This config with some ``section.key`` values changed, validated again (derived
+        values that were defaults follow, e.g. the head mass a swept radius implies, only when
+        the change is made on the raw config: see ``resolve_config``)."""
+        return resolve_config(self.as_dict(), dict(changes))
+
+
+Config = make_dataclass("Config", [(s, SECTION_CLASSES[s]) for s in SECTIONS], bases=(_ConfigBase,),
+                        frozen=True)
+Config.__module__ = __name__
+Config.__doc__ = ("A complete, validated config: one attribute per section (``cfg.implant.head_radius_m``), "
+                  "generated from ``SCHEMA``. Made by ``resolve_config``; immutable.")
+
+
+def resolve_config(source: "str | Path | Mapping | Config | None" = None,
+                   overrides: list[str] | Mapping[str, Any] | None = None) -> Config:
+    """The complete, validated config from a TOML path, a dict or a Config, plus overrides.
+
+    Parameters
+    ----------
+    source : path to a TOML file, dict ``{section: {key: value}}``, Config, or None
+        Missing keys take their defaults (``squeaklab config`` lists them).
+    overrides : list of ``"section.key=value"`` texts, or dict ``{"section.key": value}``
+        Applied on top of ``source``; a key given twice is refused.
+
+    Returns
+    -------
+    Config
+        Derived defaults (material properties, solid-head mass) are filled in, so the result
+        says exactly what a run used. Every problem is a ``ConfigError`` that names the key,
+        the value and what is allowed.
+
+    Examples
+    --------
     >>> cfg = resolve_config(overrides=["friction.static=0.3"])
-    >>> cfg["friction"]["static"], cfg["implant"]["youngs_modulus_Pa"]
+    >>> cfg.friction.static, cfg.implant.youngs_modulus_Pa
     (0.3, 358000000000.0)
     """
+    if isinstance(source, Config) and not overrides:
+        return source
+    if isinstance(source, Config):
+        source = source.as_dict()
     if source is not None and not isinstance(source, (str, Path, Mapping)):
         raise SqueaklabError(f"{name('source')} = {source!r}: must be a TOML path, a dict or None")
     user = load_toml(source) if isinstance(source, (str, Path)) else dict(source or {})
@@ -275,7 +341,7 @@ def resolve_config(source: str | Path | Mapping | None = None,
     for field in SCHEMA:
         resolved[field.section].setdefault(field.key, field.default)
     _derive_and_cross_check(resolved)
-    return resolved
+    return Config(**{section: SECTION_CLASSES[section](**resolved[section]) for section in SECTIONS})
 
 
 def _derive_and_cross_check(cfg: dict) -> None:
@@ -293,9 +359,20 @@ def _derive_and_cross_check(cfg: dict) -> None:
                           "falls from its static peak c_f to the sliding level c_d")
 
 
-def config_identity(cfg: Mapping) -> dict:
-    """The part of a resolved config that determines the result (no run-only sections)."""
-    return {section: dict(body) for section, body in cfg.items() if section not in RUN_ONLY_SECTIONS}
+def argument(param: str, value, kind: str = FLOAT, low: float | None = None, high: float | None = None,
+             unit: str = "", *, open_low: bool = False, choices: tuple = ()):
+    """Check one keyword argument of the Python API by the rules of a config ``Field``
+    (kind, range, choices); returns the coerced value or raises ``ParameterError`` naming
+    ``param``."""
+    field = Field("", param, kind, None, "", low, high, open_low, False, unit, tuple(choices))
+    if choices and value not in choices:
+        raise ParameterError(param, value, field.allowed)
+    if choices:
+        return value
+    try:
+        return _coerce(field, value)
+    except ConfigError as exc:
+        raise ParameterError(param, value, exc.allowed) from None
 
 
 def _toml_value(value) -> str:

@@ -289,20 +289,20 @@ def gait_from_config(gait_cfg: dict) -> Gait:
     """The ``[gait]`` section of a resolved config -> Gait."""
     from ..base.errors import ConfigError
 
-    frame = gait_cfg["load_frame"]
-    if gait_cfg["file"]:
+    frame = gait_cfg.load_frame
+    if gait_cfg.file:
         if frame == "auto":
             raise ConfigError("gait.load_frame", frame,
                               "a gait file needs 'cup' (hip simulator) or 'femur' (in vivo)")
-        time, load, angles = read_gait_csv(gait_cfg["file"])
-        if not math.isclose(time[-1], gait_cfg["period_s"], rel_tol=1e-9):
-            raise ConfigError("gait.period_s", gait_cfg["period_s"],
+        time, load, angles = read_gait_csv(gait_cfg.file)
+        if not math.isclose(time[-1], gait_cfg.period_s, rel_tol=1e-9):
+            raise ConfigError("gait.period_s", gait_cfg.period_s,
                               f"the gait file covers {time[-1]:.12g} s; set gait.period_s to that "
                               "(a file is not stretched)")
-        return Gait(Path(gait_cfg["file"]).name, float(time[-1]), time, load, angles,
-                    frame, gait_cfg["rotation_model"])
-    gait = preset_gait(gait_cfg["preset"], gait_cfg["period_s"], gait_cfg["body_weight_N"],
-                       gait_cfg["rotation_model"])
+        return Gait(Path(gait_cfg.file).name, float(time[-1]), time, load, angles,
+                    frame, gait_cfg.rotation_model)
+    gait = preset_gait(gait_cfg.preset, gait_cfg.period_s, gait_cfg.body_weight_N,
+                       gait_cfg.rotation_model)
     if frame != "auto":
         gait.load_frame = frame
     return gait

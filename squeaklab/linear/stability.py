@@ -25,12 +25,12 @@ from typing import Mapping
 
 import numpy as np
 
-from ..inputs.config import resolve_config
+from ..inputs.config import INT, argument, resolve_config
 from ..core import layout as L
 from ..core.linear import NO_LOAD
 from ..base.errors import ParameterError, SqueaklabError
 from ..inputs.gait import Gait, gait_from_config
-from ..inputs.parameters import derived_quantities, dynamic_to_static_ratio, model_vector
+from ..inputs.parameters import derive, dynamic_to_static_ratio, model_vector
 
 DEFAULT_POINTS = 500
 # a growth rate below this fraction of the mode's own rate is numerical noise: the
@@ -120,9 +120,7 @@ def _argmax(values: np.ndarray) -> int:
 
 
 def _checked_points(points) -> int:
-    if isinstance(points, bool) or not isinstance(points, (int, np.integer)) or not 2 <= points <= 100_000:
-        raise ParameterError("points", points, "must be a whole number in [2, 100000]")
-    return int(points)
+    return argument("points", points, INT, 2, 100_000)
 
 
 def _instants(gait: Gait, times, points) -> np.ndarray:
@@ -175,14 +173,14 @@ def stability(config: Mapping | str | None = None, times=None, *, overrides=None
     cfg = resolve_config(config, overrides)
     if gait is not None and not isinstance(gait, Gait):
         raise ParameterError("gait", gait, "must be a squeaklab.Gait or None")
-    gait = gait if gait is not None else gait_from_config(cfg["gait"])
+    gait = gait if gait is not None else gait_from_config(cfg.gait)
     t = _instants(gait, times, points)
-    impact = cfg["contact"]["reference_impact_velocity_m_s"]
+    impact = cfg.contact.reference_impact_velocity_m_s
     if impact_velocity_m_s is not None:
-        if not (isinstance(impact_velocity_m_s, (int, float)) and 0 < impact_velocity_m_s <= 10):
-            raise ParameterError("impact_velocity_m_s", impact_velocity_m_s, "must be in (0, 10] m/s")
-        impact = float(impact_velocity_m_s)
-    model = model_vector(cfg)
+        impact = argument("impact_velocity_m_s", impact_velocity_m_s, low=0.0, high=10.0, unit="m/s",
+                          open_low=True)
+    d = derive(cfg)
+    model = model_vector(cfg, d)
     table, knots_per_s = gait.forcing_table()
     forcing = np.empty((t.size, L.N_FORCING))
     core.eval_forcing_many(t, table, knots_per_s, forcing)
@@ -202,25 +200,24 @@ def stability(config: Mapping | str | None = None, times=None, *, overrides=None
         core.jacobian(equilibria[i], load[i], omega[i], impact, model, jacobians[i])
         in_contact[i] = True
 
-    d = derived_quantities(cfg)
     r = np.linalg.norm(equilibria[:, :3], axis=1)
     normals = np.divide(equilibria[:, :3], r[:, None], out=np.zeros((t.size, 3)), where=r[:, None] > 0)
     growth, oscillatory_growth, frequency, damping, normal_share = _modes(jacobians, normals)
     for values in (growth, oscillatory_growth, frequency, damping):
         values[~in_contact] = np.nan
-    sliding = cfg["implant"]["head_radius_m"] * np.linalg.norm(np.cross(omega, normals), axis=1)
-    delta = np.maximum(r - cfg["implant"]["radial_clearance_m"], 0.0)
-    normal_force = d["contact_stiffness_N_m1_5"] * delta ** 1.5
+    sliding = cfg.implant.head_radius_m * np.linalg.norm(np.cross(omega, normals), axis=1)
+    delta = np.maximum(r - cfg.implant.radial_clearance_m, 0.0)
+    normal_force = d.contact_stiffness_N_m1_5 * delta ** 1.5
     mu = np.array([core.friction_coefficient(float(s), model) for s in sliding])
-    net_load = np.linalg.norm(load - np.array([0.0, 0.0, d["head_mass_kg"] * cfg["gait"]["gravity_m_s2"]]),
+    net_load = np.linalg.norm(load - np.array([0.0, 0.0, d.head_mass_kg * cfg.gait.gravity_m_s2]),
                               axis=1)
-    pendulum = np.sqrt(np.divide(net_load, d["head_mass_kg"] * r, out=np.zeros(t.size),
+    pendulum = np.sqrt(np.divide(net_load, d.head_mass_kg * r, out=np.zeros(t.size),
                                  where=r > 0)) / (2 * math.pi)
     motion = np.where(sticking, "no sliding", np.where(~in_contact | ~np.isfinite(normal_share), "",
                       np.where(normal_share > 0.5, "normal", "tangential")))
-    settings = {"friction": dict(cfg["friction"]), "support_damping_N_s_m": cfg["support"]["damping_N_s_m"],
-                "impact_velocity_m_s": impact, "head_radius_m": cfg["implant"]["head_radius_m"],
-                "radial_clearance_m": cfg["implant"]["radial_clearance_m"], "gait": gait.name,
+    settings = {"friction": cfg.friction.as_dict(), "support_damping_N_s_m": cfg.support.damping_N_s_m,
+                "impact_velocity_m_s": impact, "head_radius_m": cfg.implant.head_radius_m,
+                "radial_clearance_m": cfg.implant.radial_clearance_m, "gait": gait.name,
                 "period_s": gait.period_s, "frozen": "load and angular velocity at each instant"}
     return StabilityMap(t, growth, oscillatory_growth, frequency, damping, motion, normal_force,
                         sliding, mu, pendulum, settings)
@@ -248,17 +245,9 @@ class CriticalFriction:
         return dict(self.__dict__, search=list(self.search))
 
 
-def _with(cfg: dict, changes: Mapping[str, float]) -> dict:
-    """A copy of the resolved ``cfg`` with some ``section.key`` values changed."""
-    out = {section: dict(body) for section, body in cfg.items()}
-    for key, value in changes.items():
-        section, field = key.split(".")
-        out[section][field] = value
-    return out
-
-
-def _scaled(cfg: dict, static: float, ratio: float) -> dict:
-    return _with(cfg, {"friction.static": static, "friction.dynamic": ratio * static})
+def scaled_friction(cfg, static: float, ratio: float):
+    """``cfg`` with ``friction.static`` at ``static`` and ``friction.dynamic`` at ``ratio`` of it."""
+    return cfg.with_values({"friction.static": static, "friction.dynamic": ratio * static})
 
 
 def critical_friction(config: Mapping | str | None = None, *, overrides=None,
@@ -267,18 +256,18 @@ def critical_friction(config: Mapping | str | None = None, *, overrides=None,
                       search: tuple[float, float] = FRICTION_SEARCH) -> CriticalFriction:
     """Bisection on the linear map for the squeak-onset static friction (Stribeck law)."""
     cfg = resolve_config(config, overrides)
-    fr = cfg["friction"]
-    if fr["law"] != "stribeck":
-        raise SqueaklabError(f"friction.law = {fr['law']!r}: the critical friction is searched on "
+    fr = cfg.friction
+    if fr.law != "stribeck":
+        raise SqueaklabError(f"friction.law = {fr.law!r}: the critical friction is searched on "
                              "the stribeck law (coulomb sliding is neutral, none has no friction)")
     if not (isinstance(tolerance, (int, float)) and 0 < tolerance < 1):
         raise ParameterError("tolerance", tolerance, "must be in (0, 1)")
     ratio = dynamic_to_static_ratio(cfg)
-    gait = gait if gait is not None else gait_from_config(cfg["gait"])
+    gait = gait if gait is not None else gait_from_config(cfg.gait)
     low, high = search
 
     def unstable_map(static: float) -> StabilityMap | None:
-        m = stability(_scaled(cfg, static, ratio), gait=gait, points=points)
+        m = stability(scaled_friction(cfg, static, ratio), gait=gait, points=points)
         return m if m.unstable.any() else None
 
     if unstable_map(low) is not None:
@@ -327,14 +316,14 @@ def calibrate_damping(target_static_friction: float = 0.30, config: Mapping | st
         raise ParameterError("target_friction", target_static_friction,
                              f"must be in ({FRICTION_SEARCH[0]:g}, {FRICTION_SEARCH[1]:g})")
     cfg = resolve_config(config, overrides)
-    if cfg["friction"]["law"] != "stribeck":
-        raise SqueaklabError(f"friction.law = {cfg['friction']['law']!r}: calibration needs the stribeck law")
+    if cfg.friction.law != "stribeck":
+        raise SqueaklabError(f"friction.law = {cfg.friction.law!r}: calibration needs the stribeck law")
     ratio = dynamic_to_static_ratio(cfg)
-    gait = gait if gait is not None else gait_from_config(cfg["gait"])
-    at_target = _scaled(cfg, float(target_static_friction), ratio)
+    gait = gait if gait is not None else gait_from_config(cfg.gait)
+    at_target = scaled_friction(cfg, float(target_static_friction), ratio)
 
     def stable_with(damping: float) -> bool:
-        trial = _with(at_target, {"support.damping_N_s_m": damping})
+        trial = at_target.with_values({"support.damping_N_s_m": damping})
         return not stability(trial, gait=gait, points=points).unstable.any()
 
     low, high = DAMPING_SEARCH_N_S_M
@@ -347,10 +336,10 @@ def calibrate_damping(target_static_friction: float = 0.30, config: Mapping | st
             high = mid
         else:
             low = mid
-    calibrated = _with(cfg, {"support.damping_N_s_m": high})
+    calibrated = cfg.with_values({"support.damping_N_s_m": high})
     critical = critical_friction(calibrated, gait=gait, points=points)
-    mass = derived_quantities(cfg)["head_mass_kg"]
-    onset_map = stability(_scaled(calibrated, critical.value or target_static_friction, ratio),
+    mass = derive(cfg).head_mass_kg
+    onset_map = stability(scaled_friction(calibrated, critical.value or target_static_friction, ratio),
                           gait=gait, points=points)
     i = _argmax(onset_map.growth_rate_1_s)
     peak = int(np.argmax(onset_map.normal_force_N))

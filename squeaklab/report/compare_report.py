@@ -26,7 +26,7 @@ def sentences(table: dict) -> list[str]:
         sim = row["literature"]["odwyer-iso14242-1"]["verdict"]
         phases = row["phases"]
         pitch = f"dominant f0 {si(phases.get('f0_dominant_Hz'), 'Hz')}"
-        if "f0_stance_Hz" in phases:
+        if phases.get("f0_stance_Hz") is not None:
             pitch += (f" (stance median {si(phases['f0_stance_Hz'], 'Hz')}, swing median "
                       f"{si(phases['f0_swing_Hz'], 'Hz')})")
         text = (f"{row['label']}: squeaks with {pitch}; its f0 (5–95 %: "

@@ -249,21 +249,21 @@ def gait_inputs(a):
 
 
 def sliding_track(a):
-    s = a.series
+    s = a.path_series
     fig, ax = subplots(1, 2, figsize=(12, 5))
-    contact = _strided(s["contact"]) * MM
+    contact = _strided(s.contact) * MM
     ax[0].plot(contact[:, 0], contact[:, 1], lw=0.3, alpha=0.5, color="tab:red",
                label="contact point on the cup (with the vibration)")
-    ax[0].plot(s["gait_scale"][:, 0] * MM, s["gait_scale"][:, 1] * MM, lw=1.5, color="darkred",
+    ax[0].plot(s.gait_scale[:, 0] * MM, s.gait_scale[:, 1] * MM, lw=1.5, color="darkred",
                label="contact point, gait scale (< 50 Hz)")
-    ax[0].plot(s["track"][:, 0] * MM, s["track"][:, 1] * MM, lw=1.5, color="tab:blue",
+    ax[0].plot(s.track[:, 0] * MM, s.track[:, 1] * MM, lw=1.5, color="tab:blue",
                label="sliding track of the head point under the settled contact")
-    ax[0].plot(*(s["track"][0, :2] * MM), "ks", ms=7, label=f"start of the settled contact, t = {si(a.vibration.start_s, 's')}")
+    ax[0].plot(*(s.track[0, :2] * MM), "ks", ms=7, label=f"start of the settled contact, t = {si(a.vibration.start_s, 's')}")
     _cup_plane(ax[0])
     ax[0].legend(loc="upper left", bbox_to_anchor=(0.0, -0.12), frameon=False)
     ax[0].set_title("Sliding track vs contact point path, x–y projection")
     t = a.run.time_s[a.settled:]
-    lengths = s["lengths"]
+    lengths = s.lengths
     ax[1].plot(t, lengths["sliding_track_m"] * MM, color="tab:blue", label="sliding track of the head point")
     ax[1].plot(t, lengths["contact_path_gait_scale_m"] * MM, color="darkred", label="contact path, gait scale")
     ax[1].plot(t, lengths["sliding_distance_m"] * MM, color="tab:green", label="relative sliding ∫|v_t| dt")
@@ -277,21 +277,21 @@ def sliding_track(a):
 
 
 def contact_paths(a):
-    s = a.series
+    s = a.path_series
     fig, ax = subplots(1, 3, figsize=(15, 5.4))
     # A load fixed in the cup frame (a hip simulator) puts the ideal joint's contact on one point.
-    ideal_label = ("ideal joint (along the load)" if np.ptp(s["ideal"][:, :2], axis=0).max() * MM > 0.01
+    ideal_label = ("ideal joint (along the load)" if np.ptp(s.ideal[:, :2], axis=0).max() * MM > 0.01
                    else "ideal joint: one point (the load is fixed in the cup frame)")
-    for x, data, label, lw in ((ax[0], s["gait_scale"], "dynamic model, gait scale (< 50 Hz)", 1.5),
-                               (ax[1], _strided(s["contact"]), "dynamic model, with the vibration", 0.3)):
+    for x, data, label, lw in ((ax[0], s.gait_scale, "dynamic model, gait scale (< 50 Hz)", 1.5),
+                               (ax[1], _strided(s.contact), "dynamic model, with the vibration", 0.3)):
         x.plot(data[:, 0] * MM, data[:, 1] * MM, lw=lw, color="tab:blue", label=label)
-        x.plot(s["ideal"][:, 0] * MM, s["ideal"][:, 1] * MM, "--", color="tab:red", lw=2, label=ideal_label)
-        x.plot(*(s["ideal"][0, :2] * MM), "r^", ms=8, label="ideal joint at the start")
+        x.plot(s.ideal[:, 0] * MM, s.ideal[:, 1] * MM, "--", color="tab:red", lw=2, label=ideal_label)
+        x.plot(*(s.ideal[0, :2] * MM), "r^", ms=8, label="ideal joint at the start")
         _cup_plane(x)
         x.legend(loc="upper left", bbox_to_anchor=(0.0, -0.12), frameon=False)
     ax[0].set_title("On the cup, gait scale")
     ax[1].set_title("On the cup, with the vibration")
-    head = _strided(s["on_head"]) * MM
+    head = _strided(s.on_head) * MM
     ax[2].plot(head[:, 0], head[:, 1], lw=0.4, color="tab:green", label="contact point on the head")
     ax[2].plot(head[0, 0], head[0, 1], "ks", ms=7, label="start of the settled contact")
     ax[2].set_xlabel("x, femur frame (mm)")
@@ -299,9 +299,9 @@ def contact_paths(a):
     ax[2].set_aspect("equal", adjustable="datalim")
     ax[2].legend(loc="upper left", bbox_to_anchor=(0.0, -0.12), frameon=False)
     ax[2].set_title("On the head (turns with the femur)")
-    p = a.numbers["paths"]
-    fig.suptitle(f"Contact point: ideal joint vs dynamic model (normal {si(p['angle_from_ideal_deg']['mean'], '°')} "
-                 f"from the load on average, {si(p['angle_from_ideal_deg']['max'], '°')} at most)")
+    angle = a.paths.angle_from_ideal_deg
+    fig.suptitle(f"Contact point: ideal joint vs dynamic model (normal {si(angle['mean'], '°')} "
+                 f"from the load on average, {si(angle['max'], '°')} at most)")
     fig.subplots_adjust(left=0.05, right=0.99, bottom=0.22, top=0.88, wspace=0.28)
     return fig
 
@@ -394,7 +394,7 @@ def penetration(a):
     _limits(ax[0, 1], r.normal_force_N[s:], floor=0.0)
     ax[0, 1].set_ylabel("normal force (N)")
     ax[0, 1].set_title(f"Normal contact force; settling peaked at "
-                       f"{si(a.numbers['penetration']['max_force_during_settling_N'], 'N')}, off scale")
+                       f"{si(a.penetration.max_force_during_settling_N, 'N')}, off scale")
     _time_axis(ax[0, 1], a)
     for row, h in enumerate(a.penetration_harmonics, start=1):
         ax[row, 0].plot(h.time_s * 1e3, h.detrended * 1e9, lw=0.8)
@@ -423,8 +423,8 @@ def moments_stress(a):
     r = a.run
     s = a.settled
     t = r.time_s[s:]
-    lo, hi = a.series["moment_envelope"]
-    plo, phi = a.series["pressure_envelope"]
+    lo, hi = a.load_series.moment_envelope
+    plo, phi = a.load_series.pressure_envelope
     fig, ax = subplots(3, 1, figsize=(10, 8.4), sharex=True)
     for i, (name, colour) in enumerate(zip("xyz", ("tab:blue", "tab:orange", "tab:green"))):
         tc, low, _ = _envelope(t, lo[:, i])
@@ -438,13 +438,13 @@ def moments_stress(a):
                        label="peak Hertz p₀,\n5 ms range")
     ax[1].plot(tc, 0.5 * (low + high) / 1e6, color="tab:purple", lw=0.8)
     ax[1].set_ylabel("contact pressure p₀ (MPa)")
-    _band(ax[2], t, a.series["margin"], "tab:gray", label="patch edge\nto the liner rim")
+    _band(ax[2], t, a.load_series.margin, "tab:gray", label="patch edge\nto the liner rim")
     ax[2].axhline(0, color="tab:red", ls="--", label="edge loading\nbelow 0")
     ax[2].set_ylabel("margin to the rim (deg)")
     for x in ax:
         _settling(x, a, label=x is ax[0])
         _outside_legend(x)
-    _limits(ax[2], a.series["margin"], np.zeros(1))
+    _limits(ax[2], a.load_series.margin, np.zeros(1))
     _time_axis(ax[2], a)
     fig.suptitle("Moments, contact stress and edge loading over the settled contact")
     fig.subplots_adjust(left=0.08, right=0.83, bottom=0.07, top=0.93, hspace=0.12)

@@ -82,70 +82,70 @@ def _harmonics_line(h, unit: str) -> str:
 # --- runs --------------------------------------------------------------------------------------
 
 def run_document(a, source: str) -> Document:
-    n = a.numbers
-    cfg = a.run.metadata["config"]
-    imp, fr = cfg["implant"], cfg["friction"]
-    pen, st, p, w = n["penetration"], n["stick_slip"], n["paths"], n["wear"]
-    gait = cfg["gait"]["file"] or cfg["gait"]["preset"]
+    cfg = a.run.config
+    imp, fr = cfg.implant, cfg.friction
+    info, pen, st, p, w = a.run_info, a.penetration, a.stick_slip_stats, a.paths, a.wear
+    gait = cfg.gait.file or cfg.gait.preset
     run = Section("Run", [Bullets([
-        f"Source: {source or 'in memory'}; {si(n['run']['duration_s'], 's')} at {si(n['run']['sample_rate_Hz'], 'Hz')}; "
-        f"complete: {yes_no(n['run']['complete'])}.",
-        f"Implant: head radius {si(imp['head_radius_m'], 'm')}, radial clearance {si(imp['radial_clearance_m'], 'm')}, "
-        f"{imp['material']}; contact law {cfg['contact']['model']}; friction {fr['law']} (c_f {number(fr['static'])}, "
-        f"c_d {number(fr['dynamic'])}); support damping {si(cfg['support']['damping_N_s_m'], 'N s/m')}; gait {gait}.",
-        f"Settled contact from {si(n['run']['settled_from_s'], 's')} (after {count(n['run']['contact_onsets'] or 0, 'contact onset')}); "
-        f"everything below is over the settled contact. While settling δ reached {si(pen['max_during_settling_m'], 'm')} "
-        f"and the normal force {si(pen['max_force_during_settling_N'], 'N')}.",
+        f"Source: {source or 'in memory'}; {si(info.duration_s, 's')} at {si(info.sample_rate_Hz, 'Hz')}; "
+        f"complete: {yes_no(info.complete)}.",
+        f"Implant: head radius {si(imp.head_radius_m, 'm')}, radial clearance {si(imp.radial_clearance_m, 'm')}, "
+        f"{imp.material}; contact law {cfg.contact.model}; friction {fr.law} (c_f {number(fr.static)}, "
+        f"c_d {number(fr.dynamic)}); support damping {si(cfg.support.damping_N_s_m, 'N s/m')}; gait {gait}.",
+        f"Settled contact from {si(info.settled_from_s, 's')} (after {count(info.contact_onsets or 0, 'contact onset')}); "
+        f"everything below is over the settled contact. While settling δ reached {si(pen.max_during_settling_m, 'm')} "
+        f"and the normal force {si(pen.max_force_during_settling_N, 'N')}.",
     ])])
+    amplitude = a.vibration_amplitude
     vib = Section("Head vibration", [Bullets(
         [_harmonics_line(h, "m/s²") for h in a.vibration_harmonics]
         + ["RMS displacement above 150 Hz per axis (x, y, z): "
-           + ", ".join(si(x, "m") for x in n["vibration"]["rms_m"]) + "; peak-to-peak: "
-           + ", ".join(si(x, "m") for x in n["vibration"]["peak_to_peak_m"]) + ".",
-           "Principal vibration axis (x, y, z): " + ", ".join(number(c) for c in n["squeak"]["principal_axis"])
+           + ", ".join(si(x, "m") for x in amplitude.rms_m) + "; peak-to-peak: "
+           + ", ".join(si(x, "m") for x in amplitude.peak_to_peak_m) + ".",
+           "Principal vibration axis (x, y, z): " + ", ".join(number(c) for c in a.squeak_numbers.principal_axis)
            + " (it sets the one-channel listening WAV)."])])
     penetration = Section("Penetration", [Bullets(
-        [f"δ from {si(pen['min_m'], 'm')} to {si(pen['max_m'], 'm')}; in contact {percent(pen['in_contact_fraction'])} of the time."]
+        [f"δ from {si(pen.min_m, 'm')} to {si(pen.max_m, 'm')}; in contact {percent(pen.in_contact_fraction)} of the time."]
         + [_harmonics_line(h, "m") for h in a.penetration_harmonics])])
-    f = st["fractions"]
-    ratio = st["alternation_to_f0_median"]
+    f = st.fractions
+    ratio = st.alternation_to_f0_median
     stick = Section("Stick and slip", [Bullets([
-        f"Per {si(st['window_s'], 's')} window: stick when |v_t| < v0 = {si(st['v0_m_s'], 'm/s')} for ≥ 95 % of it, "
+        f"Per {si(st.window_s, 's')} window: stick when |v_t| < v0 = {si(st.v0_m_s, 'm/s')} for ≥ 95 % of it, "
         "slip for ≤ 5 %, stick-slip in between.",
         f"Time in each: stick {percent(f['stick'])}, stick-slip {percent(f['stick-slip'])}, slip {percent(f['slip'])}; "
-        f"stick duty cycle {percent(st['duty_range'][0])} to {percent(st['duty_range'][1])} (median {percent(st['duty_median'])}).",
-        f"Gross slip (the mean sliding exceeds the vibration) in {percent(st['gross_slip_fraction'])} of the windows; "
+        f"stick duty cycle {percent(st.duty_range[0])} to {percent(st.duty_range[1])} (median {percent(st.duty_median)}).",
+        f"Gross slip (the mean sliding exceeds the vibration) in {percent(st.gross_slip_fraction)} of the windows; "
         "micro-slip (the vibration reverses the sliding) in the rest.",
         (f"Where it squeaks, the stick↔slip alternation runs at {number(ratio)} × the squeak f0 (median over "
-         f"{count(st['alternation_windows'], 'window')})." if ratio is not None
+         f"{count(st.alternation_windows, 'window')})." if ratio is not None
          else "No window both squeaks and alternates."),
-        f"{count(len(st['intervals']), 'interval')}: " + ", ".join(
-            f"{i['label']} {si_range(i['start_s'], i['end_s'], 's')}" for i in st["intervals"][:10])
-        + (" …" if len(st["intervals"]) > 10 else ""),
+        f"{count(len(st.intervals), 'interval')}: " + ", ".join(
+            f"{i['label']} {si_range(i['start_s'], i['end_s'], 's')}" for i in st.intervals[:10])
+        + (" …" if len(st.intervals) > 10 else ""),
     ])])
     paths = Section("Contact paths", [Bullets([
-        f"Contact point on the cup: {si(p['contact_path_length_m'], 'm')} with the vibration, "
-        f"{si(p['contact_path_gait_scale_length_m'], 'm')} at gait scale (< 50 Hz); ideal joint {si(p['ideal_path_length_m'], 'm')}.",
-        f"Contact normal {number(p['angle_from_ideal_deg']['mean'])}° from the load on average, "
-        f"{number(p['angle_from_ideal_deg']['max'])}° at most.",
-        f"Sliding track of the head point under the settled contact (t = {si(p['tracked_from_s'], 's')}): "
-        f"{si(p['sliding_track_length_m'], 'm')}; relative sliding ∫|v_t|dt: {si(p['sliding_distance_m'], 'm')}.",
+        f"Contact point on the cup: {si(p.contact_path_length_m, 'm')} with the vibration, "
+        f"{si(p.contact_path_gait_scale_length_m, 'm')} at gait scale (< 50 Hz); ideal joint {si(p.ideal_path_length_m, 'm')}.",
+        f"Contact normal {number(p.angle_from_ideal_deg['mean'])}° from the load on average, "
+        f"{number(p.angle_from_ideal_deg['max'])}° at most.",
+        f"Sliding track of the head point under the settled contact (t = {si(p.tracked_from_s, 's')}): "
+        f"{si(p.sliding_track_length_m, 'm')}; relative sliding ∫|v_t|dt: {si(p.sliding_distance_m, 'm')}.",
     ])])
-    mo, cs, edge = n["moments"], n["contact_stress"], n["edge_loading"]
+    mo, cs, edge = a.moments, a.contact_stress, a.edge_loading
     loads = Section("Moments, stress, edge loading, wear", [Bullets([
-        "Largest |moment| x, y, z: " + ", ".join(si(x, "N m") for x in mo["max_abs_Nm"])
-        + "; largest range within 5 ms: " + ", ".join(si(x, "N m") for x in mo["max_oscillation_range_Nm"]) + ".",
-        f"Peak Hertz pressure {si(cs['max_pressure_Pa'], 'Pa')}, contact radius up to {si(cs['max_contact_radius_m'], 'm')}, "
-        f"pressure range within 5 ms up to {si(cs['max_oscillation_range_Pa'], 'Pa')}.",
-        f"Edge loading: {yes_no(edge['edge_loaded'])}; smallest margin from the patch edge to the liner rim "
-        f"{number(edge['min_margin_deg'])}° (cup {number(imp['cup_inclination_deg'])}° inclination, "
-        f"{number(imp['cup_anteversion_deg'])}° anteversion, {number(imp['cup_coverage_deg'])}° coverage).",
-        f"Wear index (Archard sliding work ∫F_n|v_t|dt): {si(w['archard_sliding_work_J_per_cycle'], 'J')} per cycle; "
-        f"ideal joint {si(w['ideal_joint_J_per_cycle'], 'J')} (ratio {number(w['ratio_to_ideal'])}).",
+        "Largest |moment| x, y, z: " + ", ".join(si(x, "N m") for x in mo.max_abs_Nm)
+        + "; largest range within 5 ms: " + ", ".join(si(x, "N m") for x in mo.max_oscillation_range_Nm) + ".",
+        f"Peak Hertz pressure {si(cs.max_pressure_Pa, 'Pa')}, contact radius up to {si(cs.max_contact_radius_m, 'm')}, "
+        f"pressure range within 5 ms up to {si(cs.max_oscillation_range_Pa, 'Pa')}.",
+        f"Edge loading: {yes_no(edge.edge_loaded)}; smallest margin from the patch edge to the liner rim "
+        f"{number(edge.min_margin_deg)}° (cup {number(imp.cup_inclination_deg)}° inclination, "
+        f"{number(imp.cup_anteversion_deg)}° anteversion, {number(imp.cup_coverage_deg)}° coverage).",
+        f"Wear index (Archard sliding work ∫F_n|v_t|dt): {si(w.archard_sliding_work_J_per_cycle, 'J')} per cycle; "
+        f"ideal joint {si(w.ideal_joint_J_per_cycle, 'J')} (ratio {number(w.ratio_to_ideal)}).",
     ])])
-    squeak = squeak_section(a.squeak.summary, n["squeak"]["voiced_fraction"],
+    squeak = squeak_section(a.squeak.summary, a.squeak_numbers.voiced_fraction,
                             "the frame's RMS head acceleration (all three axes) is ≥ 1 m/s²")
-    squeak.blocks[-1].items.append(f"Signal: {n['squeak']['signal']}; so the pitch and the verdict do not "
+    squeak.blocks[-1].items.append(f"Signal: {a.squeak_numbers.signal}; so the pitch and the verdict do not "
                                    "depend on how the frame is oriented.")
     return Document("squeaklab report", [squeak, run, vib, penetration, stick, paths, loads])
 
@@ -250,16 +250,16 @@ def _write_report(out: Path, document: Document, figures: list[tuple[str, str]],
 def analyze_run_report(run, out, at_s: list[float] | None = None, overwrite: bool = False,
                        source: str = "", progress=None) -> Path:
     """Analyse a Result and write its report folder ``out``."""
-    from ..analysis.run_analysis import analyse_run
+    from ..analysis.run_analysis import analyze_run
     from ..analysis.vibration import vibration_of_run
 
     files.check_output(out, overwrite=overwrite, folder=True)
     vibration = vibration_of_run(run)      # fails early (one line) for a run too short
     at = resolve_at(at_s, vibration.start_s, float(run.time_s[-1]))
-    a = analyse_run(run, at, vibration=vibration, progress=None if progress is None else
+    a = analyze_run(run, at, vibration=vibration, progress=None if progress is None else
                     (lambda done, total, stage: progress(done, 2 * total, stage)))
     return _write_report(Path(out), run_document(a, source), list(RUN_FIGURES),
-                         lambda key: _run_figure(key, a), a.numbers, overwrite,
+                         lambda key: _run_figure(key, a), a.summary(), overwrite,
                          None if progress is None else
                          (lambda done, total, stage: progress(total + done, 2 * total, stage)))
 
@@ -271,16 +271,15 @@ def analyze_audio_report(recording, out, at_s: list[float] | None = None, overwr
     """Analyse a recorded squeak and write its report folder ``out``."""
     from .run_figures import spectrogram_f0, squeak_figure
     from ..analysis.harmonics import harmonic_analysis
-    from ..analysis.run_analysis import harmonics_numbers
     from ..analysis.spectral import spectrogram
-    from ..analysis.squeak import analyse_squeak
+    from ..analysis.squeak import analyze_squeak
     from ..analysis.bands import squeak_f0_band
 
     files.check_output(out, overwrite=overwrite, folder=True)
     fs = recording.sample_rate_Hz
     duration = recording.signal.size / fs
     at = resolve_at(at_s, 0.0, duration) if at_s else []
-    sq = analyse_squeak(recording.signal, fs, "FS")
+    sq = analyze_squeak(recording.signal, fs, "FS")
     spec = spectrogram(recording.signal, fs)
     time = np.arange(recording.signal.size) / fs
     fmin, fmax = squeak_f0_band(fs)
@@ -298,7 +297,7 @@ def analyze_audio_report(recording, out, at_s: list[float] | None = None, overwr
     summary = {"recording": {"path": recording.path, "sample_rate_Hz": fs, "channels": recording.channels,
                              "duration_s": duration, "clipped_fraction": recording.clipped_fraction},
                "squeak": {**sq.summary.as_dict(), "voiced_fraction": float(sq.track.voiced.mean())},
-               "harmonics": [harmonics_numbers(h) for h in harmonics]}
+               "harmonics": [h.as_dict() for h in harmonics]}
     figures = [("squeak", "The squeak: f0 of the sounding frames, its energy-weighted distribution and the frame "
                           "level against the voicing threshold."),
                ("spectrogram", "Spectrogram of the recording with the f0 track, 2 × f0 and 3 × f0, and the "

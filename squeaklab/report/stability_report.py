@@ -133,12 +133,12 @@ def stability_report(config=None, *, overrides=None, out, points: int = DEFAULT_
         from ..simulation.result import load_result
 
         sounding = f0_of_run(load_result(run_path), Path(run_path).stem)
-        track = (sounding.time_s % cfg["gait"]["period_s"], sounding.f0_Hz)
+        track = (sounding.time_s % cfg.gait.period_s, sounding.f0_Hz)
     lines = []
     calibration = None
     if target_friction is not None:
         calibration = calibrate_damping(target_friction, cfg, points=points)
-        cfg["support"]["damping_N_s_m"] = calibration.damping_N_s_m
+        cfg = cfg.with_values({"support.damping_N_s_m": calibration.damping_N_s_m})
         lines.append(f"support.damping_N_s_m = {calibration.damping_N_s_m:.5g} N s/m puts the critical "
                      f"static friction at {calibration.critical.value:.3g}; as a modal damping ratio of "
                      f"the pendulum mode that is {calibration.modal_damping_ratio:.3g} at the onset "

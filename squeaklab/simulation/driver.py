@@ -16,11 +16,11 @@ import numpy as np
 
 from .. import __version__
 from ..base.budget import check_memory
-from ..inputs.config import resolve_config
+from ..inputs.config import Config, argument, resolve_config
 from ..core import layout as L
 from ..base.errors import IntegrationError, ParameterError
 from ..inputs.gait import Gait, gait_from_config
-from ..inputs.parameters import derived_quantities, model_vector
+from ..inputs.parameters import Derived, derive, model_vector
 from .result import Result
 from .schema import COLUMNS_PER_SAMPLE, RESULT_ARRAYS, SCHEMA_VERSION
 
@@ -42,26 +42,22 @@ _FAILURES = {
 }
 
 
+@dataclass(frozen=True)
+class Setup:
+    """What one run is computed from, resolved once: the config, its derived constants, the
+    core's parameter vector and the gait."""
+    config: Config
+    derived: Derived
+    model: np.ndarray
+    gait: Gait
+
+
 @dataclass
 class _Start:
     time_s: float
     position_m: np.ndarray
     velocity_m_s: np.ndarray
     impact_velocity_m_s: float
-
-
-def _number(param: str, value, low: float, high: float, unit: str, *, open_low=False) -> float:
-    """A finite float within [low, high] (or (low, high]), or a ParameterError."""
-    text = f"must be a number in {'(' if open_low else '['}{low:g}, {high:g}] {unit}".rstrip()
-    if isinstance(value, bool):
-        raise ParameterError(param, value, text)
-    try:
-        number = float(value)
-    except (TypeError, ValueError, OverflowError):
-        raise ParameterError(param, value, text) from None
-    if not math.isfinite(number) or number > high or (number <= low if open_low else number < low):
-        raise ParameterError(param, value, text)
-    return number
 
 
 def _vector3(param: str, value, max_norm: float, unit: str) -> np.ndarray:
@@ -76,83 +72,96 @@ def _vector3(param: str, value, max_norm: float, unit: str) -> np.ndarray:
     return vector
 
 
-def _run_length(cfg, gait: Gait, start_time_s, duration_s) -> tuple[float, int]:
+def _run_length(setup: Setup, start_time_s, duration_s) -> tuple[float, int]:
     """Start time and number of output samples (the first at the start time)."""
-    fs = cfg["solver"]["sample_rate_Hz"]
-    t0 = _number("start_time_s", start_time_s, 0.0, MAX_START_TIME_S, "s")
+    cfg = setup.config
+    fs = cfg.solver.sample_rate_Hz
+    t0 = argument("start_time_s", start_time_s, low=0.0, high=MAX_START_TIME_S, unit="s")
     if duration_s is None:
-        duration = cfg["gait"]["cycles"] * gait.period_s
+        duration = cfg.gait.cycles * setup.gait.period_s
     else:
-        duration = _number("duration_s", duration_s, 1.0 / fs, 100.0 * 3600, "s")
+        duration = argument("duration_s", duration_s, low=1.0 / fs, high=100.0 * 3600, unit="s")
     n_out = int(math.floor(duration * fs + 1e-9)) + 1
     check_memory(n_out * (L.N_OUT + COLUMNS_PER_SAMPLE) * 8,
                  f"a run of {duration:g} s at {fs:g} Hz ({n_out:,} samples)",
-                 cfg["resources"]["memory_budget_MiB"],
+                 cfg.resources.memory_budget_MiB,
                  "run fewer gait.cycles, a shorter duration or a lower solver.sample_rate_Hz")
     return t0, n_out
 
 
-def _equilibrium_position(cfg, gait: Gait, t0: float) -> np.ndarray:
+def _equilibrium_position(setup: Setup, t0: float) -> np.ndarray:
     """Head centre at rest under the load and gravity at t0, frictionless static balance."""
-    d = derived_quantities(cfg)
-    net = gait.load_cup_N(t0) - np.array([0.0, 0.0, d["head_mass_kg"] * cfg["gait"]["gravity_m_s2"]])
+    d = setup.derived
+    net = setup.gait.load_cup_N(t0) - np.array([0.0, 0.0, d.head_mass_kg * setup.config.gait.gravity_m_s2])
     magnitude = float(np.linalg.norm(net))
     if magnitude == 0.0:
         return np.zeros(3)
-    penetration = (magnitude / d["contact_stiffness_N_m1_5"]) ** (2.0 / 3.0)
-    return net / magnitude * (cfg["implant"]["radial_clearance_m"] + penetration)
+    penetration = (magnitude / d.contact_stiffness_N_m1_5) ** (2.0 / 3.0)
+    return net / magnitude * (setup.config.implant.radial_clearance_m + penetration)
 
 
-def _start_state(cfg, gait: Gait, t0: float, position, velocity, impact_velocity) -> _Start:
-    clearance = cfg["implant"]["radial_clearance_m"]
+def _start_state(setup: Setup, t0: float, position, velocity, impact_velocity) -> _Start:
+    cfg = setup.config
+    clearance = cfg.implant.radial_clearance_m
     if position is not None:
         position = _vector3("initial_position_m", position, clearance + MAX_START_PENETRATION_M, "m")
-    elif cfg["solver"]["initial_state"] == "equilibrium":
-        position = _equilibrium_position(cfg, gait, t0)
+    elif cfg.solver.initial_state == "equilibrium":
+        position = _equilibrium_position(setup, t0)
     else:
         position = np.zeros(3)
     velocity = (np.zeros(3) if velocity is None
                 else _vector3("initial_velocity_m_s", velocity, MAX_START_SPEED_M_S, "m/s"))
     if impact_velocity is not None:
-        impact = _number("initial_impact_velocity_m_s", impact_velocity, 0.0, MAX_START_SPEED_M_S,
-                         "m/s", open_low=True)
+        impact = argument("initial_impact_velocity_m_s", impact_velocity, low=0.0, high=MAX_START_SPEED_M_S,
+                          unit="m/s", open_low=True)
     elif np.linalg.norm(position) > clearance:
         # a start inside a contact has no impact to take delta-dot(-) from: use the reference
-        impact = cfg["contact"]["reference_impact_velocity_m_s"]
+        impact = cfg.contact.reference_impact_velocity_m_s
     else:   # unused until the first onset sets it
-        impact = cfg["contact"]["impact_velocity_floor_m_s"]
+        impact = cfg.contact.impact_velocity_floor_m_s
     return _Start(t0, position, velocity, float(impact))
 
 
-def _solver_settings(cfg, t_end: float) -> np.ndarray:
-    solver = cfg["solver"]
+def _solver_settings(cfg: Config, t_end: float) -> np.ndarray:
+    solver = cfg.solver
     settings = np.zeros(L.N_SETTINGS)
-    settings[L.SET_RTOL] = solver["rtol"]
-    settings[L.SET_ATOL_POSITION] = solver["atol_position_m"]
-    settings[L.SET_ATOL_VELOCITY] = solver["atol_velocity_m_s"]
-    settings[L.SET_MAX_STEP_S] = solver["max_step_s"]
+    settings[L.SET_RTOL] = solver.rtol
+    settings[L.SET_ATOL_POSITION] = solver.atol_position_m
+    settings[L.SET_ATOL_VELOCITY] = solver.atol_velocity_m_s
+    settings[L.SET_MAX_STEP_S] = solver.max_step_s
     settings[L.SET_MIN_STEP_S] = max(1e-15, 64 * sys.float_info.epsilon * t_end)
     return settings
 
 
-def _integrate(cfg, gait: Gait, start: _Start, n_out: int, progress: ProgressCallback | None):
+@dataclass
+class _Integration:
+    """What the compiled integrator leaves behind."""
+    out: np.ndarray
+    state: np.ndarray
+    counters: np.ndarray
+    onsets: np.ndarray
+    settings: np.ndarray
+    wall_s: float
+
+
+def _integrate(setup: Setup, start: _Start, n_out: int, progress: ProgressCallback | None) -> _Integration:
     """Drive the compiled integrator over the run in PROGRESS_WINDOWS windows."""
     from ..core import integrate
 
-    fs = cfg["solver"]["sample_rate_Hz"]
+    cfg = setup.config
+    fs = cfg.solver.sample_rate_Hz
     t0 = start.time_s
     t_end = t0 + (n_out - 1) / fs
-    model = model_vector(cfg)
-    table, knots_per_s = gait.forcing_table()
+    table, knots_per_s = setup.gait.forcing_table()
     settings = _solver_settings(cfg, t_end)
     state = np.zeros(L.N_STATE)
     state[L.STATE_T] = t0
     state[L.STATE_Y:L.STATE_Y + 3] = start.position_m
     state[L.STATE_Y + 3:L.STATE_Y + 6] = start.velocity_m_s
-    state[L.STATE_H] = min(INITIAL_STEP_S, cfg["solver"]["max_step_s"])
+    state[L.STATE_H] = min(INITIAL_STEP_S, cfg.solver.max_step_s)
     state[L.STATE_IMPACT_VELOCITY] = start.impact_velocity_m_s
     counters = np.zeros(L.N_COUNTERS, dtype=np.int64)
-    counters[L.COUNT_MAX_STEPS] = cfg["solver"]["max_steps"]
+    counters[L.COUNT_MAX_STEPS] = cfg.solver.max_steps
     onsets = np.zeros((MAX_LOGGED_ONSETS, L.N_ONSET))
     out = np.empty((n_out, L.N_OUT))
 
@@ -160,14 +169,13 @@ def _integrate(cfg, gait: Gait, start: _Start, n_out: int, progress: ProgressCal
     # progress checkpoints; a zero-length run makes one call that writes sample 0
     checkpoints = np.linspace(t0, t_end, PROGRESS_WINDOWS + 1)[1:] if t_end > t0 else [t0]
     for t_stop in checkpoints:
-        integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s, settings,
+        integrate(state, counters, onsets, t_stop, t_end, setup.model, table, knots_per_s, settings,
                   out, t0, fs)
         if progress is not None:
             progress(float(state[L.STATE_T]) - t0, t_end - t0, int(counters[L.COUNT_ACCEPTED]))
         if counters[L.COUNT_STATUS] != L.STATUS_RUNNING:
             break
-    wall = time.perf_counter() - wall_start
-    return out, state, counters, onsets, settings, wall
+    return _Integration(out, state, counters, onsets, settings, time.perf_counter() - wall_start)
 
 
 def _arrays(out: np.ndarray, time_s: np.ndarray, gait: Gait) -> dict[str, np.ndarray]:
@@ -182,14 +190,14 @@ def _arrays(out: np.ndarray, time_s: np.ndarray, gait: Gait) -> dict[str, np.nda
     return {spec.name: arrays[spec.name] for spec in RESULT_ARRAYS}
 
 
-def _onset_record(start: _Start, state, counters, onsets, floor: float) -> dict:
-    count = int(counters[L.COUNT_CONTACT_ONSETS])
-    logged = onsets[:min(count, MAX_LOGGED_ONSETS)]
+def _onset_record(start: _Start, run: _Integration, floor: float) -> dict:
+    count = int(run.counters[L.COUNT_CONTACT_ONSETS])
+    logged = run.onsets[:min(count, MAX_LOGGED_ONSETS)]
     return {
         "initial_m_s": start.impact_velocity_m_s,
         "floor_m_s": floor,
         "first_onset_m_s": float(logged[0, L.ONSET_IMPACT_VELOCITY_M_S]) if count else None,
-        "in_force_at_end_m_s": float(state[L.STATE_IMPACT_VELOCITY]),
+        "in_force_at_end_m_s": float(run.state[L.STATE_IMPACT_VELOCITY]),
         "onset_count": count,
         "onsets": [{"time_s": float(row[L.ONSET_TIME_S]),
                     "approach_m_s": float(row[L.ONSET_APPROACH_M_S]),
@@ -200,7 +208,60 @@ def _onset_record(start: _Start, state, counters, onsets, floor: float) -> dict:
     }
 
 
-def simulate(config: Mapping | str | None = None, *, overrides=None, gait: Gait | None = None,
+def _failure(setup: Setup, run: _Integration) -> str | None:
+    """Why the integration stopped early, in a sentence, or None when it finished."""
+    status = int(run.counters[L.COUNT_STATUS])
+    if status == L.STATUS_DONE:
+        return None
+    why = _FAILURES[status].format(min_step=run.settings[L.SET_MIN_STEP_S],
+                                   max_steps=setup.config.solver.max_steps)
+    return (f"integration stopped at t = {run.state[L.STATE_T]:.6f} s after "
+            f"{int(run.counters[L.COUNT_ACCEPTED])} accepted steps: {why}")
+
+
+def _metadata(setup: Setup, start: _Start, n_out: int, run: _Integration, failure: str | None) -> dict:
+    cfg, gait = setup.config, setup.gait
+    fs = cfg.solver.sample_rate_Hz
+    return {
+        "squeaklab_version": __version__,
+        "schema_version": SCHEMA_VERSION,
+        "config": cfg.as_dict(),
+        "derived": setup.derived.as_dict(),
+        "gait": {"name": gait.name, "period_s": gait.period_s, "load_frame": gait.load_frame,
+                 "rotation_model": gait.rotation_model,
+                 "angular_velocity_override_rad_s": None if gait.angular_velocity_rad_s is None
+                 else list(map(float, gait.angular_velocity_rad_s)),
+                 "rotation_convention": "R = Rx(flexion) Ry(abduction) Rz(-internal rotation), "
+                                        "ISB hip x-y'-z''; pelvis frame x medial, y anterior, "
+                                        "z superior"},
+        "start_time_s": start.time_s,
+        "duration_s": (n_out - 1) / fs,
+        "sample_rate_Hz": fs,
+        "initial_position_m": list(map(float, start.position_m)),
+        "initial_velocity_m_s": list(map(float, start.velocity_m_s)),
+        "impact_velocity_m_s": _onset_record(start, run, cfg.contact.impact_velocity_floor_m_s),
+        "contact_onsets": int(run.counters[L.COUNT_CONTACT_ONSETS]),
+        "accepted_steps": int(run.counters[L.COUNT_ACCEPTED]),
+        "rejected_steps": int(run.counters[L.COUNT_REJECTED]),
+        "wall_time_s": run.wall_s,
+        "complete": failure is None,
+        "status": L.STATUS_NAMES[int(run.counters[L.COUNT_STATUS])],
+        "failure": failure,
+    }
+
+
+def prepare(config=None, overrides=None, gait: Gait | None = None) -> Setup:
+    """Resolve the config, its derived constants, the core's parameter vector and the gait,
+    once, for ``simulate`` and anything else that runs the model."""
+    cfg = resolve_config(config, overrides)
+    if gait is not None and not isinstance(gait, Gait):
+        raise ParameterError("gait", gait, "must be a squeaklab.Gait or None")
+    derived = derive(cfg)
+    return Setup(cfg, derived, model_vector(cfg, derived),
+                 gait if gait is not None else gait_from_config(cfg.gait))
+
+
+def simulate(config: Mapping | str | Config | None = None, *, overrides=None, gait: Gait | None = None,
              initial_position_m=None, initial_velocity_m_s=None,
              initial_impact_velocity_m_s: float | None = None, start_time_s: float = 0.0,
              duration_s: float | None = None, progress: ProgressCallback | None = None) -> Result:
@@ -208,7 +269,7 @@ def simulate(config: Mapping | str | None = None, *, overrides=None, gait: Gait 
 
     Parameters
     ----------
-    config : dict, path to a TOML file, or None
+    config : dict, path to a TOML file, Config, or None
         Partial or complete config (see ``squeaklab config``); missing keys take defaults.
     overrides : list of ``"section.key=value"`` or dict ``{"section.key": value}``
     gait : Gait, optional
@@ -217,20 +278,28 @@ def simulate(config: Mapping | str | None = None, *, overrides=None, gait: Gait 
         Start here instead of ``solver.initial_state`` (within the clearance plus 10 µm;
         at most 10 m/s).
     initial_impact_velocity_m_s : float, optional
-        delta-dot(-) for a start already in contact; default
+        delta-dot(-) for a start already in contact, m/s; default
         ``contact.reference_impact_velocity_m_s``.
     start_time_s : float
-        Time in the gait at which the run starts (the initial state applies there).
+        Time in the gait at which the run starts (the initial state applies there), s.
     duration_s : float, optional
-        Simulated time; default ``gait.cycles * gait.period_s``.
+        Simulated time, s; default ``gait.cycles * gait.period_s``.
     progress : callable(simulated_s, total_s, accepted_steps), optional
+        Called after each of 200 windows of the run.
 
     Returns
     -------
     Result
-        Arrays sampled at ``solver.sample_rate_Hz`` from ``start_time_s``; raises IntegrationError
-        (holding the partial Result) when the integration fails. Bad arguments raise
-        ``ParameterError`` / ``ConfigError`` naming the parameter or key.
+        Arrays sampled at ``solver.sample_rate_Hz`` from ``start_time_s`` (see
+        ``simulation.schema.RESULT_ARRAYS``) and the run's metadata.
+
+    Raises
+    ------
+    IntegrationError
+        The integration failed (step-size underflow, non-finite state, step budget); it
+        holds the partial Result as ``.result``.
+    ParameterError, ConfigError
+        A bad argument or config value, named in the message.
 
     Examples
     --------
@@ -239,57 +308,18 @@ def simulate(config: Mapping | str | None = None, *, overrides=None, gait: Gait 
     >>> run.complete, run.time_s.size
     (True, 2001)
     """
-    cfg = resolve_config(config, overrides)
-    if gait is not None and not isinstance(gait, Gait):
-        raise ParameterError("gait", gait, "must be a squeaklab.Gait or None")
+    setup = prepare(config, overrides, gait)
     if progress is not None and not callable(progress):
         raise ParameterError("progress", progress, "must be callable(simulated_s, total_s, steps) or None")
-    gait = gait if gait is not None else gait_from_config(cfg["gait"])
-    t0, n_out = _run_length(cfg, gait, start_time_s, duration_s)
-    start = _start_state(cfg, gait, t0, initial_position_m, initial_velocity_m_s,
-                         initial_impact_velocity_m_s)
-    out, state, counters, onsets, settings, wall = _integrate(cfg, gait, start, n_out, progress)
-
-    status = int(counters[L.COUNT_STATUS])
-    failure = None
-    if status != L.STATUS_DONE:
-        why = _FAILURES[status].format(min_step=settings[L.SET_MIN_STEP_S],
-                                       max_steps=cfg["solver"]["max_steps"])
-        failure = (f"integration stopped at t = {state[L.STATE_T]:.6f} s after "
-                   f"{int(counters[L.COUNT_ACCEPTED])} accepted steps: {why}")
-    fs = cfg["solver"]["sample_rate_Hz"]
-    n_done = int(counters[L.COUNT_NEXT_SAMPLE])
-    time_s = t0 + np.arange(n_done) / fs
-    arrays = _arrays(out[:n_done], time_s, gait)
-    del out
-    metadata = {
-        "squeaklab_version": __version__,
-        "schema_version": SCHEMA_VERSION,
-        "config": cfg,
-        "derived": derived_quantities(cfg),
-        "gait": {"name": gait.name, "period_s": gait.period_s, "load_frame": gait.load_frame,
-                 "rotation_model": gait.rotation_model,
-                 "angular_velocity_override_rad_s": None if gait.angular_velocity_rad_s is None
-                 else list(map(float, gait.angular_velocity_rad_s)),
-                 "rotation_convention": "R = Rx(flexion) Ry(abduction) Rz(-internal rotation), "
-                                        "ISB hip x-y'-z''; pelvis frame x medial, y anterior, "
-                                        "z superior"},
-        "start_time_s": t0,
-        "duration_s": (n_out - 1) / fs,
-        "sample_rate_Hz": fs,
-        "initial_position_m": list(map(float, start.position_m)),
-        "initial_velocity_m_s": list(map(float, start.velocity_m_s)),
-        "impact_velocity_m_s": _onset_record(start, state, counters, onsets,
-                                             cfg["contact"]["impact_velocity_floor_m_s"]),
-        "contact_onsets": int(counters[L.COUNT_CONTACT_ONSETS]),
-        "accepted_steps": int(counters[L.COUNT_ACCEPTED]),
-        "rejected_steps": int(counters[L.COUNT_REJECTED]),
-        "wall_time_s": wall,
-        "complete": failure is None,
-        "status": L.STATUS_NAMES[status],
-        "failure": failure,
-    }
-    result = Result(arrays, metadata)
+    t0, n_out = _run_length(setup, start_time_s, duration_s)
+    start = _start_state(setup, t0, initial_position_m, initial_velocity_m_s, initial_impact_velocity_m_s)
+    run = _integrate(setup, start, n_out, progress)
+    failure = _failure(setup, run)
+    n_done = int(run.counters[L.COUNT_NEXT_SAMPLE])
+    time_s = t0 + np.arange(n_done) / setup.config.solver.sample_rate_Hz
+    arrays = _arrays(run.out[:n_done], time_s, setup.gait)
+    run.out = None        # the sample table is the run's largest allocation: free it now
+    result = Result(arrays, _metadata(setup, start, n_out, run, failure))
     if failure is not None:
         raise IntegrationError(failure, result)
     return result

@@ -7,6 +7,7 @@ giant allocation.
 """
 from __future__ import annotations
 
+import functools
 import json
 import math
 import zipfile
@@ -50,6 +51,23 @@ class Result:
     @property
     def complete(self) -> bool:
         return bool(self.metadata.get("complete", False))
+
+    @functools.cached_property
+    def config(self):
+        """The run's resolved config (a ``Config``; ``metadata["config"]`` is its plain data)."""
+        from ..inputs.config import resolve_config
+
+        return resolve_config(self.metadata["config"])
+
+    @functools.cached_property
+    def derived(self):
+        """The run's derived constants (a ``Derived``; ``metadata["derived"]`` as stored)."""
+        from ..inputs.parameters import Derived, derive
+
+        try:
+            return Derived(**self.metadata["derived"])
+        except (KeyError, TypeError):      # a file without (or with older) derived constants
+            return derive(self.config)
 
     def save(self, path: str | Path, overwrite: bool = False) -> Path:
         """Write atomically (see ``squeaklab.base.files``); an existing file is kept unless
@@ -130,7 +148,7 @@ def _check_metadata(metadata, where: str) -> dict:
     if not (metadata["sample_rate_Hz"] > 0 and math.isfinite(metadata["sample_rate_Hz"])):
         raise _fail(where, f"its sample rate {metadata['sample_rate_Hz']!r} is not a positive number")
     try:
-        metadata["config"] = resolve_config(metadata["config"])
+        metadata["config"] = resolve_config(metadata["config"]).as_dict()
     except SqueaklabError as exc:
         raise _fail(where, f"its config is not valid ({exc})") from None
     return metadata

@@ -60,9 +60,9 @@ class SweepOutcome:
 
 def _cost(case: Case) -> float:
     cfg = case.config
-    seconds = cfg["gait"]["cycles"] * cfg["gait"]["period_s"]
-    friction = max(cfg["friction"]["static"], cfg["friction"]["dynamic"]) if cfg["friction"]["law"] != "none" else 0.0
-    return seconds * (cfg["solver"]["sample_rate_Hz"] / 2e5 + 10.0 * friction)
+    seconds = cfg.gait.cycles * cfg.gait.period_s
+    friction = max(cfg.friction.static, cfg.friction.dynamic) if cfg.friction.law != "none" else 0.0
+    return seconds * (cfg.solver.sample_rate_Hz / 2e5 + 10.0 * friction)
 
 
 def _job(case: Case, store: SweepStore, keep_runs: bool) -> dict:
@@ -175,7 +175,7 @@ def run_sweep(spec: SweepSpec, out, *, executor: str = "process", workers: int |
         if "friction.static" in spec.keys or "friction.dynamic" in spec.keys:
             raise ParameterError("critical_friction", True, "searches friction.static itself; do not also "
                                  "sweep friction.static or friction.dynamic")
-        if spec.base["friction"]["law"] != "stribeck":
+        if spec.base.friction.law != "stribeck":
             raise SqueaklabError(f"friction.law = {spec.base['friction']['law']!r}: the critical friction is "
                                  "searched on the stribeck law")
     store = SweepStore(out, spec, critical.as_dict() if critical else None)

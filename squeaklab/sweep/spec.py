@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
-from ..inputs.config import FIELDS, FLOAT, INT, config_identity, parse_override, resolve_config, suggest_key
+from ..inputs.config import FIELDS, FLOAT, INT, Config, parse_override, resolve_config, suggest_key
 from ..base.errors import ConfigError, SqueaklabError, name, shown
 
 MAX_CASES_WITHOUT_YES = 10_000
@@ -56,7 +56,7 @@ class Axis:
 class Case:
     index: int
     settings: dict                 # swept key -> value
-    config: dict                   # the resolved config of the case
+    config: Config                 # the resolved config of the case
     config_hash: str
 
     @property
@@ -66,7 +66,7 @@ class Case:
 
 @dataclass
 class SweepSpec:
-    base: dict                     # resolved base config
+    base: Config                   # resolved base config
     axes: list[Axis]
     source: dict = field(default_factory=dict)   # how it was given, for sweep.json
     # what the user gave (a TOML path or a partial dict, and overrides): each case is resolved
@@ -96,8 +96,8 @@ class SweepSpec:
         return Case(index, dict(settings), cfg, config_hash(cfg))
 
 
-def config_hash(cfg: Mapping) -> str:
-    text = json.dumps(config_identity(cfg), sort_keys=True, separators=(",", ":"), default=float)
+def config_hash(cfg: Config) -> str:
+    text = json.dumps(cfg.identity(), sort_keys=True, separators=(",", ":"), default=float)
     return hashlib.sha256(text.encode()).hexdigest()
 
 

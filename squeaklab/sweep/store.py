@@ -18,7 +18,6 @@ from pathlib import Path
 
 from .. import __version__
 from ..base import files
-from ..inputs.config import config_identity
 from ..base.errors import SqueaklabError, name
 from .spec import Case, SweepSpec
 from .worker import RESULT_COLUMNS
@@ -29,7 +28,7 @@ RUNS = "runs"
 
 def spec_identity(spec: SweepSpec, critical: dict | None) -> dict:
     """Everything that decides which cases a sweep runs."""
-    ident = {"base": config_identity(spec.base),
+    ident = {"base": spec.base.identity(),
              "axes": [{"keys": list(a.keys), "values": [list(v) for v in a.values]} for a in spec.axes],
              "critical_friction": critical}
     text = json.dumps(ident, sort_keys=True, separators=(",", ":"), default=float)
@@ -86,7 +85,7 @@ class SweepStore:
                 record = json.loads(path.read_text())
             except (OSError, json.JSONDecodeError):
                 continue                      # a torn file cannot exist (atomic writes); skip a foreign one
-            if isinstance(record, dict) and "config_hash" in record and "row" in record:
+            if isinstance(record, dict) and "config_hash" in record and _current(record.get("row")):
                 out[record["config_hash"]] = record
         return out
 
@@ -121,6 +120,14 @@ class SweepStore:
     def write_summary(self, cases: list[Case], keys: list[str]) -> Path:
         columns = ["case", *keys, *RESULT_COLUMNS, "config_hash"]
         return self.write_table("summary.csv", columns, self.summary_rows(cases))
+
+
+def _current(row) -> bool:
+    """A stored row of this version's columns: an older one (a renamed or a new column) is
+    computed again rather than shown with empty cells; a failed case has only some."""
+    if not isinstance(row, dict) or not set(row) <= set(RESULT_COLUMNS):
+        return False
+    return bool(row.get("error")) or set(row) == set(RESULT_COLUMNS)
 
 
 def _cell(value) -> str:

@@ -1,15 +1,17 @@
 """What runs on a worker: one case in, one row out. Top-level functions, so that a process
-pool or a dask worker can import them; everything heavy is imported inside."""
+pool or a dask worker can import them; the simulation is imported inside."""
 from __future__ import annotations
 
 import os
 import time
 
-RESULT_COLUMNS = ("squeaks", "f0_median_Hz", "f0_stance_Hz", "f0_swing_Hz", "f0_dominant_Hz",
-                  "f0_dominant_stance_Hz", "f0_dominant_swing_Hz", "sounding_s", "sounding_stance_s",
-                  "sounding_swing_s", "f0_p5_Hz", "f0_p95_Hz", "max_penetration_m", "peak_pressure_Pa",
-                  "max_moment_Nm", "min_edge_margin_deg", "sliding_distance_m", "wear_J_per_cycle",
-                  "accepted_steps", "simulate_wall_s", "wall_s", "error")
+from ..analysis.run_analysis import DesignMetrics
+from ..analysis.squeak import SqueakRow
+
+# what a case adds beside its squeak answer and design numbers
+RUN_COLUMNS = ("accepted_steps", "simulate_wall_s", "wall_s", "error")
+# the one place a sweep's result columns are named: the typed results' fields, in order
+RESULT_COLUMNS = (*SqueakRow.field_names(), *DesignMetrics.field_names(), *RUN_COLUMNS)
 THREAD_VARIABLES = ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 
@@ -32,7 +34,7 @@ def run_case(job: dict) -> dict:
     run_path (where to keep the result, or None). Never raises for a case's own failure:
     the error is part of the returned row."""
     from ..analysis.run_analysis import design_metrics
-    from ..analysis.squeak import analyse_run_squeak
+    from ..analysis.squeak import analyze_run_squeak
     from ..analysis.vibration import vibration_of_run
     from ..base.errors import IntegrationError, SqueaklabError
     from ..simulation.driver import simulate
@@ -43,9 +45,9 @@ def run_case(job: dict) -> dict:
     try:
         run = simulate(job["config"])
         vibration = vibration_of_run(run)
-        summary = analyse_run_squeak(run, vibration).summary
-        row.update(summary.row())
-        row.update(design_metrics(run, vibration))
+        summary = analyze_run_squeak(run, vibration).summary
+        row.update(summary.row().as_dict())
+        row.update(design_metrics(run, vibration).as_dict())
         row["accepted_steps"] = run.metadata["accepted_steps"]
         row["simulate_wall_s"] = run.metadata["wall_time_s"]
         if job.get("run_path"):
