@@ -17,11 +17,11 @@ import typer
 
 from squeaklab import __version__
 
-app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None, pretty_exceptions_enable=False,
+app = typer.Typer(add_completion=False, invoke_without_command=True, rich_markup_mode=None,
+                  pretty_exceptions_enable=False,
                   help="Simulate, analyze and listen to ceramic-on-ceramic hip squeak.")
 
 DEFAULT_RUN = "squeaklab-run.npz"
-MIN_WAV_RUN_S = 0.1             # settling takes ~3 ms; the vibration pipeline needs 50 ms after it
 DEFAULT_COMPARE = "squeaklab-compare"
 # Python names in library messages, as this command line spells them
 FLAGS = {"path": "--out", "overwrite=True": "--overwrite", "source": "--config",
@@ -45,7 +45,9 @@ QUIET_OPTION = typer.Option(False, "--quiet", "-q", metavar="", help="No progres
 def _plain_argument_help() -> None:
     """Arguments in help as options are: the metavar alone (Typer adds a Python type such as
     ``<list[Path]>``), and usage lines in POSIX form, ``RUN.npz`` required and ``[RUN.npz]...``
-    optional and repeatable (Typer writes ``{RUN.npz}``)."""
+    optional and repeatable (Typer writes ``{RUN.npz}``). Typer has no public switch for this,
+    so two methods of ``typer.core.TyperArgument`` are replaced: pyproject.toml pins typer to
+    the minor version this was checked against, and a test checks the usage lines."""
     from typer.core import TyperArgument
 
     def usage(self) -> str:
@@ -66,9 +68,13 @@ def _version(value: bool) -> None:
 
 
 @app.callback()
-def _main_options(version: bool = typer.Option(False, "--version", metavar="", is_eager=True,
+def _main_options(ctx: typer.Context,
+                  version: bool = typer.Option(False, "--version", metavar="", is_eager=True,
                                                callback=_version, help="Print the version and exit.")):
     """Simulate, analyze and listen to ceramic-on-ceramic hip squeak."""
+    if ctx.invoked_subcommand is None:       # bare `squeaklab`: the help, exit 0
+        typer.echo(ctx.get_help())
+        raise typer.Exit(0)
 
 
 def _say(text: str) -> None:
@@ -107,7 +113,7 @@ def simulate_command(
     from squeaklab.inputs.config import resolve_config
     from squeaklab.base.errors import IntegrationError, SqueaklabError
     from squeaklab.inputs.gait import gait_from_config
-    from squeaklab.sound.listening import check_wav_target, default_wav_path
+    from squeaklab.sound.listening import check_listenable, check_wav_target, default_wav_path
 
     cfg = resolve_config(config, set_)
     gait = gait_from_config(cfg.gait)    # a bad gait file fails before any compile
@@ -116,10 +122,10 @@ def simulate_command(
     files.check_output(path, overwrite=overwrite, inputs=inputs, suffixes=(".npz",))
     if wav:
         check_wav_target(default_wav_path(path), overwrite, inputs)
-        duration = cfg.gait.cycles * gait.period_s
-        if duration < MIN_WAV_RUN_S:
-            raise SqueaklabError(f"--wav: a {duration:g} s run is too short to listen to; it needs at "
-                                 f"least {MIN_WAV_RUN_S:g} s (gait.cycles x gait.period_s)")
+        try:
+            check_listenable(cfg.gait.cycles * gait.period_s)
+        except SqueaklabError as exc:
+            raise SqueaklabError(f"--wav: {exc}") from None
 
     from squeaklab.simulation.driver import simulate
 
@@ -147,24 +153,20 @@ def simulate_command(
 def _write_listening(run, source: Path, out: Optional[Path], *, axis="principal", repeat=1,
                      rate=48_000, gain=None, pcm16=False, overwrite=False, quiet=False,
                      inputs=()) -> None:
-    from squeaklab.sound.listening import default_wav_path, listening_signal, write_wav
+    from squeaklab.sound.listening import write_listening
 
-    from squeaklab.base import files
-
-    target = files.output_path(out, default_wav_path(source).name) if out else default_wav_path(source)
-    listening = listening_signal(run, axis=axis, repeat=repeat, rate=rate,
-                                 gain_m_s2_per_full_scale=gain, source=str(source))
-    subtype = "PCM_16" if pcm16 else "PCM_24"
-    wav_path, sidecar = write_wav(listening, target, subtype=subtype, overwrite=overwrite,
-                                  inputs=[source, *inputs])
+    listening, wav_path, sidecar = write_listening(
+        run, source, out, axis=axis, repeat=repeat, rate=rate, gain_m_s2_per_full_scale=gain, pcm16=pcm16,
+        overwrite=overwrite, inputs=inputs)
     if listening.clipped_samples:
         typer.echo(f"warning: {listening.clipped_samples} samples clipped at the fixed gain "
                    f"{listening.gain_m_s2_per_full_scale:g} m/s² per full scale", err=True)
     if not quiet:
         seconds = listening.samples.shape[0] / listening.sample_rate_Hz
         _say(f"wrote {wav_path} ({seconds:.2f} s, {listening.sample_rate_Hz} Hz, "
-             f"{listening.channels} channel{'s' if listening.channels > 1 else ''}, {subtype}; "
-             f"full scale = {listening.gain_m_s2_per_full_scale:.4g} m/s²) and {sidecar.name}")
+             f"{listening.channels} channel{'s' if listening.channels > 1 else ''}, "
+             f"{'PCM_16' if pcm16 else 'PCM_24'}; full scale = {listening.gain_m_s2_per_full_scale:.4g} m/s²) "
+             f"and {sidecar.name}")
 
 
 @app.command("listen")
@@ -294,15 +296,7 @@ def sweep_command(
     from squeaklab.sweep import CriticalSearch, build_spec, run_sweep
 
     sweep_spec = build_spec(config, set_, param, spec, yes=yes)
-    search = None
-    if critical:
-        low, _, high = friction_range.partition(":")
-        try:
-            search = CriticalSearch(float(low), float(high), tolerance)
-        except ValueError:
-            from squeaklab.base.errors import SqueaklabError
-
-            raise SqueaklabError(f"--friction-range {friction_range!r}: must look like LOW:HIGH") from None
+    search = CriticalSearch.parse(friction_range, tolerance) if critical else None
     outcome = run_sweep(sweep_spec, out, executor=executor, workers=workers, scheduler=scheduler,
                         keep_runs=keep_runs, critical=search, progress=_progress("sweep", quiet, "cases"))
     if not quiet:
@@ -345,18 +339,15 @@ def _interrupt(signum, frame):
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line on ``argv``; returns the exit code."""
-    from typer._click.exceptions import ClickException, NoArgsIsHelpError
-
     from squeaklab.base.errors import Interrupted, SqueaklabError
 
     previous = {s: signal.signal(s, _interrupt) for s in SIGNAL_EXIT}
     try:
         code = app(args=argv, prog_name="squeaklab", standalone_mode=False)
         return code if isinstance(code, int) else 0
-    except NoArgsIsHelpError as exc:
-        typer.echo(exc.format_message())
-        return 0
-    except ClickException as exc:
+    except typer.Exit as exc:
+        return exc.exit_code
+    except typer.TyperException as exc:       # usage errors: unknown option, bad value, ...
         typer.echo(f"error: {_one_line(exc.format_message())}", err=True)
         return exc.exit_code
     except SqueaklabError as exc:

@@ -193,6 +193,45 @@ def write_wav(listening: Listening, out: str | Path, *, subtype: str = "PCM_24",
     return out, sidecar_path
 
 
+MIN_LISTENING_RUN_S = 0.1    # settling takes ~3 ms; the vibration pipeline needs 50 ms after it
+
+
+def check_listenable(duration_s: float) -> None:
+    """Refuse, before simulating, a run too short to make a listening WAV of."""
+    if duration_s < MIN_LISTENING_RUN_S:
+        raise SqueaklabError(f"a {duration_s:g} s run is too short to listen to; it needs at least "
+                             f"{MIN_LISTENING_RUN_S:g} s (gait.cycles x gait.period_s)")
+
+
+def write_listening(run, source: str | Path, out: str | Path | None = None, *, axis: str = "principal",
+                    repeat: int = 1, rate: int = 48_000, gain_m_s2_per_full_scale: float | None = None,
+                    pcm16: bool = False, overwrite: bool = False, inputs=()):
+    """The listening WAV of ``run`` (read from ``source``) and its sidecar.
+
+    Parameters
+    ----------
+    run : Result
+    source : path
+        The run's file: names the default WAV (``audio_out/<stem>.wav``) and the sidecar's source.
+    out : path, optional
+        The WAV to write instead (a folder gets the default name inside).
+    axis, repeat, rate, gain_m_s2_per_full_scale
+        As for ``listening_signal``.
+    pcm16 : bool
+        16-bit with TPDF dither instead of 24-bit.
+
+    Returns
+    -------
+    (Listening, wav path, sidecar path)
+    """
+    target = files.output_path(out, default_wav_path(source).name) if out else default_wav_path(source)
+    listening = listening_signal(run, axis=axis, repeat=repeat, rate=rate,
+                                 gain_m_s2_per_full_scale=gain_m_s2_per_full_scale, source=str(source))
+    wav_path, sidecar = write_wav(listening, target, subtype="PCM_16" if pcm16 else "PCM_24",
+                                  overwrite=overwrite, inputs=[source, *inputs])
+    return listening, wav_path, sidecar
+
+
 def read_back_m_s2(wav_path: str | Path) -> tuple[np.ndarray, int]:
     """A listening WAV back in m/s², through its sidecar's gain."""
     import soundfile

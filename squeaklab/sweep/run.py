@@ -38,13 +38,24 @@ class CriticalSearch:
 
     def check(self) -> "CriticalSearch":
         if not 0 <= self.low < self.high <= 2.0:
-            raise ParameterError("friction_range", (self.low, self.high), "must satisfy 0 <= low < high <= 2")
+            raise ParameterError("friction_range", f"{self.low:g}:{self.high:g}",
+                                 "must satisfy 0 <= LOW < HIGH <= 2")
         if not 0 < self.tolerance < self.high - self.low:
             raise ParameterError("tolerance", self.tolerance, f"must be in (0, {self.high - self.low:g})")
         return self
 
     def as_dict(self) -> dict:
         return {"low": self.low, "high": self.high, "tolerance": self.tolerance}
+
+    @classmethod
+    def parse(cls, friction_range: str, tolerance: float = DEFAULT_FRICTION_TOLERANCE) -> "CriticalSearch":
+        """From a ``"LOW:HIGH"`` text (the command line's ``--friction-range``)."""
+        low, _, high = str(friction_range).partition(":")
+        try:
+            search = cls(float(low), float(high), tolerance)
+        except ValueError:
+            raise ParameterError("friction_range", friction_range, "must look like LOW:HIGH") from None
+        return search.check()
 
 
 @dataclass
