@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-# DESIGN.md section 2's reference implant: 28 mm BIOLOX delta head, 50 um clearance.
+# the reference implant of docs/model.md ("Checks"): 28 mm BIOLOX delta head, 50 um clearance.
 HEAD_28MM = {"implant": {"head_radius_m": 0.014, "radial_clearance_m": 50e-6,
                          "material": "biolox-delta"}}
 

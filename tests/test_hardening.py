@@ -411,23 +411,6 @@ def test_result_repr_is_short(run_file):
 
 # --- structure -----------------------------------------------------------------------------
 
-def test_core_imports_nothing_outside_itself():
-    import ast
-
-    core = ROOT / "squeaklab" / "core"
-    allowed = set(sys.stdlib_module_names) | {"numpy", "numba"}
-    for path in core.glob("*.py"):
-        for node in ast.walk(ast.parse(path.read_text())):
-            if isinstance(node, ast.ImportFrom):
-                if node.level == 0:
-                    assert node.module.split(".")[0] in allowed, (path.name, node.module)
-                else:
-                    assert node.level == 1, (path.name, node.module)     # from . only, never from ..
-            elif isinstance(node, ast.Import):
-                for alias in node.names:
-                    assert alias.name.split(".")[0] in allowed, (path.name, alias.name)
-
-
 def test_every_result_array_has_a_unit_and_a_documented_shape():
     for spec in RESULT_ARRAYS:
         assert spec.width in (1, 3) and spec.unit is not None, spec

@@ -1,4 +1,4 @@
-"""The model against the numbers physics gives (DESIGN.md section 2)."""
+"""The model against the numbers physics gives (docs/model.md, "Checks")."""
 import math
 
 import numpy as np
@@ -155,10 +155,16 @@ def test_default_run_is_in_contact_through_stance_and_squeaks_in_the_audible_ban
     assert run.complete
     stance = (run.time_s > 0.05) & (run.time_s < 0.55)
     assert (run.penetration_m[stance] > 0).mean() > 0.99
-    # tangential vibration under load lies in the pendulum band (DESIGN.md section 2)
-    window = (run.time_s >= 0.45) & (run.time_s < 0.5)
-    x = run.acceleration_m_s2[window, 0]
-    spectrum = np.abs(np.fft.rfft((x - x.mean()) * np.hanning(x.size)))
-    freqs = np.fft.rfftfreq(x.size, 1 / run.metadata["sample_rate_Hz"])
-    peak = freqs[np.argmax(spectrum[10:]) + 10]
-    assert 400.0 < peak < 7500.0   # in-vivo squeak range (Walter et al.)
+    # The squeak is the tangential "pendulum" mode sqrt(F/(m(c + delta)))/2 pi at the local
+    # net load (docs/model.md), slowed by the sticking in each cycle: the f0 of every sounding
+    # frame stays below it, and the typical frame sounds at 60-95 % of it.
+    from squeaklab.analysis.squeak import analyze_run_squeak
+
+    squeak = analyze_run_squeak(run)
+    d, c = run.derived, run.config.implant.radial_clearance_m
+    net = np.linalg.norm(run.load_N - np.array([0.0, 0.0, d.head_mass_kg * G]), axis=1)
+    pendulum = np.sqrt(net / (d.head_mass_kg * (c + np.maximum(run.penetration_m, 0.0)))) / (2 * np.pi)
+    sounding = squeak.verdict.sounding
+    ratio = squeak.track.f0_Hz[sounding] / np.interp(squeak.track.time_s[sounding], run.time_s, pendulum)
+    assert sounding.mean() > 0.9 and ratio.max() <= 1.0
+    assert 0.6 <= np.median(ratio) <= 0.95

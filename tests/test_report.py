@@ -1,5 +1,6 @@
 """squeaklab analyze: the report of the default run, of a recording, and bad input."""
 import json
+import math
 import re
 
 import numpy as np
@@ -60,7 +61,7 @@ def test_formatting_rules():
     assert percent(0.99) == "99.0 %" and si(float("nan"), "Hz") == "—"
 
 
-def test_default_run_squeaks_in_the_in_vivo_band_with_per_phase_numbers(default_report):
+def test_default_run_squeaks_in_the_in_vivo_band_with_per_phase_numbers(default_report, default_run):
     out, _ = default_report
     summary = json.loads((out / "summary.json").read_text())
     squeak = summary["squeak"]
@@ -75,9 +76,15 @@ def test_default_run_squeaks_in_the_in_vivo_band_with_per_phase_numbers(default_
     paths = summary["paths"]
     assert paths["angle_from_ideal_deg"]["mean"] > 1.0
     assert paths["contact_path_length_m"] > paths["contact_path_gait_scale_length_m"] > 0.005
-    # the settling impacts of the centre start are counted nowhere
-    assert summary["contact_stress"]["max_pressure_Pa"] < 95e6 < 120e6
-    assert summary["penetration"]["max_force_during_settling_N"] > 5000.0
+    # the settling impacts of the centre start are counted nowhere: the peak pressure is the
+    # Hertz p0 = (6 F E*^2 / (pi^3 R*^2))^(1/3) of the largest settled normal force, and the
+    # settling impacts pushed harder than anything after them
+    derived, fs = summary["run"]["derived"], summary["run"]["sample_rate_Hz"]
+    settled_force = default_run.normal_force_N[int(round(summary["run"]["settled_from_s"] * fs)):].max()
+    p0 = (6 * settled_force * derived["effective_modulus_Pa"] ** 2
+          / (math.pi ** 3 * derived["effective_radius_m"] ** 2)) ** (1 / 3)
+    assert summary["contact_stress"]["max_pressure_Pa"] == pytest.approx(p0, rel=1e-9)
+    assert summary["penetration"]["max_force_during_settling_N"] > 1.5 * settled_force
     stick = summary["stick_slip"]
     assert stick["fractions"]["stick-slip"] > 0.9
     assert stick["alternation_to_f0_median"] == pytest.approx(1.0, abs=0.1)
@@ -135,3 +142,13 @@ def test_at_outside_the_run(tmp_path, default_report):
     result = run_cli("analyze", run_path, "--at", "1.7", "--out", tmp_path / "r")
     assert_one_line_error(result, "--at 1.7: outside the analysed signal")
     assert not (tmp_path / "r").exists()
+
+
+def test_summary_json_sections_are_the_typed_sections(default_report):
+    import json
+
+    from squeaklab.analysis.run_analysis import DesignMetrics, PathLengths, Wear
+
+    summary = json.loads((default_report[0] / "summary.json").read_text())
+    for key, section in (("design", DesignMetrics), ("paths", PathLengths), ("wear", Wear)):
+        assert set(summary[key]) == set(section.field_names()), key

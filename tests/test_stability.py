@@ -89,7 +89,7 @@ def test_frictionless_modes_are_the_pendulum_and_the_hertz_contact():
     delta = (LOAD_N / k) ** (2 / 3)
     pendulum_Hz = math.sqrt(LOAD_N / (m_kg * (c + delta))) / (2 * math.pi)
     hertz_Hz = math.sqrt(1.5 * k * math.sqrt(delta) / m_kg) / (2 * math.pi)
-    assert pendulum_Hz == pytest.approx(3594, abs=1)        # 32 mm head (the issue's table)
+    assert pendulum_Hz == pytest.approx(3594, abs=1)        # 32 mm head (docs/model.md, "Linear stability")
     m = stability(cfg, [0.0], gait=STEADY)
     omega = 2 * math.pi * m.frequency_Hz[0]
     assert m.frequency_Hz[0] == pytest.approx(pendulum_Hz, rel=5e-3) and m.motion[0] == "tangential"
@@ -113,7 +113,7 @@ def test_coulomb_friction_leaves_the_sliding_mode_neutral():
     ({}, 6.7e3, 3440.0), ({"static": 0.02, "dynamic": 0.0133}, 9.1e2, 3590.0),
     ({"static": 0.30, "dynamic": 0.20}, 1.3e4, 2970.0)])
 def test_negative_stribeck_slope_makes_the_sliding_mode_grow(friction, growth, frequency):
-    """The issue's table (32 mm, 2 kN, 2 rad/s, gravity off): growth ~ F_n |mu'| / (2 m)."""
+    """docs/model.md's stability table (32 mm, 2 kN, 2 rad/s, gravity off): growth ~ F_n |mu'| / (2 m)."""
     m = stability(with_friction(**friction), [0.0], gait=STEADY)
     assert m.growth_rate_1_s[0] == pytest.approx(growth, rel=0.03)
     assert m.frequency_Hz[0] == pytest.approx(frequency, rel=0.01)

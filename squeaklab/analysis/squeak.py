@@ -176,6 +176,18 @@ def analyze_run_squeak(run, vibration=None) -> SqueakAnalysis:
 def squeak_summary(run) -> SqueakSummary:
     """Does this run squeak, at what pitch, in stance and in swing? (see the module docstring)
 
+    Parameters
+    ----------
+    run : Result
+        At least 50 ms of settled contact.
+
+    Returns
+    -------
+    SqueakSummary
+        ``squeaks``, the sounding intervals, and per phase (``whole``, ``stance``, ``swing``)
+        the sounding time, median, 5-95 % and energy-weighted dominant f0, Hz; ``row()`` the
+        numbers a sweep tabulates.
+
     >>> import squeaklab
     >>> s = squeaklab.squeak_summary(squeaklab.simulate({"friction": {"law": "none"},
     ...                                                  "gait": {"period_s": 0.3}}))

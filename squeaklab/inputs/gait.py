@@ -132,10 +132,29 @@ def angular_velocity(angles_deg: np.ndarray, rates_deg_s: np.ndarray, model: str
 class Gait:
     """One periodic gait cycle: load and angles at knots over [0, period_s].
 
-    ``load_N`` is in ``load_frame`` ('cup' or 'femur'). The first and last knots hold the
-    same values (the cycle is closed). ``angular_velocity_rad_s``, when given, is used as
-    the head's angular velocity directly (a constant value, for analytic checks) instead
-    of the one from the angles.
+    Attributes
+    ----------
+    name : str
+    period_s : float
+        Duration of one cycle, s.
+    time_s : array (K,)
+        Knot times from 0 to ``period_s``; the first and last knots hold the same values
+        (the cycle is closed).
+    load_N : array (K, 3)
+        The load that pushes the head into the cup, N, in ``load_frame``: ``"cup"`` (fixed,
+        as on a hip simulator) or ``"femur"`` (turns with the femur, as telemetric data).
+    angles_deg : array (K, 3)
+        Flexion, abduction, internal rotation (ISB x-y'-z''), degrees.
+    rotation_model : {"cardan", "rates"}
+        How the head's angular velocity follows from the angles.
+    angular_velocity_rad_s : 3-vector, optional
+        Used directly as the head's angular velocity (a constant, for analytic checks).
+
+    Examples
+    --------
+    >>> g = Gait.steady(load_cup_N=(0, 0, 2000), angular_velocity_rad_s=(2, 0, 0))
+    >>> g.load_cup_N(0.3).tolist(), g.omega_rad_s(0.3).tolist()
+    ([0.0, 0.0, 2000.0], [2.0, 0.0, 0.0])
     """
     name: str
     period_s: float

@@ -254,7 +254,34 @@ def critical_friction(config: Mapping | str | None = None, *, overrides=None,
                       gait: Gait | None = None, points: int = DEFAULT_POINTS,
                       tolerance: float = FRICTION_TOLERANCE,
                       search: tuple[float, float] = FRICTION_SEARCH) -> CriticalFriction:
-    """Bisection on the linear map for the squeak-onset static friction (Stribeck law)."""
+    """The static friction at which squeaking starts, by bisection on the linear map.
+
+    Parameters
+    ----------
+    config, overrides : as for ``resolve_config``
+        The friction law must be ``stribeck``; ``friction.dynamic`` keeps its ratio to
+        ``friction.static`` while the search moves ``friction.static``.
+    gait : Gait, optional
+        Instead of the configured gait.
+    points : int
+        Instants of the gait at which each map is evaluated.
+    tolerance : float
+        Width of the final bracket (friction).
+    search : (low, high)
+        The static frictions searched.
+
+    Returns
+    -------
+    CriticalFriction
+        ``value`` (None when ``search`` does not bracket the onset; ``status`` says why),
+        the instant of the gait and the frequency at which it first goes unstable.
+
+    Examples
+    --------
+    >>> import squeaklab
+    >>> squeaklab.critical_friction(overrides={"gait.period_s": 0.1}, points=20).status
+    'unstable at the lowest friction searched'
+    """
     cfg = resolve_config(config, overrides)
     fr = cfg.friction
     if fr.law != "stribeck":

@@ -155,7 +155,26 @@ def _check_metadata(metadata, where: str) -> dict:
 
 
 def load_result(path: str | Path, budget_MiB: float = 0.0) -> Result:
-    """Read and validate a result written by ``Result.save`` (``squeaklab simulate``)."""
+    """Read and validate a result written by ``Result.save`` (``squeaklab simulate``).
+
+    Parameters
+    ----------
+    path : path to a ``.npz`` result file
+    budget_MiB : float
+        Memory the arrays may take, MiB; 0 = half of this machine's memory.
+
+    Returns
+    -------
+    Result
+        Every array of ``simulation.schema.RESULT_ARRAYS`` and the metadata; the config is
+        validated again (``result.config``).
+
+    Raises
+    ------
+    ResultFileError
+        One line naming the file and what is wrong with it (missing or damaged arrays,
+        wrong shapes, non-finite values, a bad config), checked before anything is loaded.
+    """
     path = Path(path)
     where = repr(str(path))
     if not path.is_file():

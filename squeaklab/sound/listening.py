@@ -96,7 +96,34 @@ def _check(axis, repeat, rate, gain, peak_dbfs):
 def listening_signal(run, *, axis="principal", repeat: int = 1, rate: int = 48_000,
                      gain_m_s2_per_full_scale: float | None = None, peak_dbfs: float = -1.0,
                      source: str = "", budget_MiB: float = 0.0) -> Listening:
-    """The processed sound of a run (see the module docstring), full scale = 1."""
+    """The processed sound of a run (see the module docstring), full scale = 1.
+
+    Parameters
+    ----------
+    run : Result
+    axis : {"principal", "x", "y", "z", "tangential", "xyz"}
+        One channel along the principal vibration axis or x, y, z; two in the contact plane;
+        three.
+    repeat : int
+        Play the run this many times back to back (1 to 100).
+    rate : {48000, 44100}
+        Sample rate of the sound, Hz.
+    gain_m_s2_per_full_scale : float, optional
+        A fixed scale (m/s² per full scale) to compare runs by ear; default: the peak at
+        ``peak_dbfs``.
+    peak_dbfs : float
+        Peak level when no gain is given, dBFS (-60 to 0).
+    source : str
+        Recorded in the sidecar.
+    budget_MiB : float
+        Memory the sound may take; 0 = half of this machine's memory.
+
+    Returns
+    -------
+    Listening
+        ``samples`` (N, channels) at full scale 1, ``gain_m_s2_per_full_scale``, the axes,
+        the number of clipped samples and the sidecar (every processing step).
+    """
     from ..analysis.vibration import SETTLE_HOLD_S, vibration_of_run
 
     _check(axis, repeat, rate, gain_m_s2_per_full_scale, peak_dbfs)

@@ -178,7 +178,33 @@ def _critical_search(executor, spec: SweepSpec, store: SweepStore, search: Criti
 def run_sweep(spec: SweepSpec, out, *, executor: str = "process", workers: int | None = None,
               scheduler: str | None = None, keep_runs: bool = False,
               critical: CriticalSearch | None = None, progress=None) -> SweepOutcome:
-    """Run (or resume) the sweep into the folder ``out`` and write its tables and figures."""
+    """Run (or resume) the sweep into the folder ``out`` and write its tables and figures.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        From ``build_spec`` (base config, ``--param`` axes or a TOML spec).
+    out : path
+        The sweep folder; an existing folder of the same sweep is resumed.
+    executor : {"process", "serial", "dask"}
+        Where the cases run (``process``: one worker per core).
+    workers : int, optional
+        Worker processes (process) or local dask workers.
+    scheduler : str, optional
+        A dask scheduler address (default ``DASK_SCHEDULER_ADDRESS`` or a local cluster).
+    keep_runs : bool
+        Also keep every case's result file in ``out/runs/``.
+    critical : CriticalSearch, optional
+        Per design, bisect ``friction.static`` for the time-domain squeak onset.
+    progress : callable(done, total, label), optional
+
+    Returns
+    -------
+    SweepOutcome
+        ``rows`` (one dict per case, the columns of summary.csv), ``critical`` (one dict per
+        design when searched), ``cases``, ``computed``/``reused`` counts, ``folder``.
+        In a script, call it under ``if __name__ == "__main__":`` (workers are spawned).
+    """
     from .plots import write_figures
 
     if critical is not None:

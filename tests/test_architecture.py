@@ -1,0 +1,108 @@
+"""The house rules of docs/architecture.md, checked on the source: which folder may import
+which, where matplotlib may appear, what a compiled kernel module may import, and that a
+sweep's columns are the typed results' fields."""
+import ast
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGE = ROOT / "squeaklab"
+
+# folder -> the folders it may import (the package root only for __version__); the data's way
+ALLOWED = {
+    "base": set(),
+    "core": set(),
+    "inputs": {"base", "core"},
+    "simulation": {"base", "core", "inputs"},
+    "analysis": {"base", "core", "inputs"},
+    "linear": {"base", "core", "inputs", "analysis"},
+    "sound": {"base", "analysis"},
+    "report": {"base", "inputs", "simulation", "analysis", "linear", "sound"},
+    "sweep": {"base", "inputs", "simulation", "analysis", "linear", "report"},
+}
+FOLDERS = {p.name for p in PACKAGE.iterdir() if (p / "__init__.py").is_file()}
+
+
+def _imports(path: Path):
+    """Absolute names of the squeaklab modules (or packages) that ``path`` imports."""
+    package = ["squeaklab", *path.parent.relative_to(PACKAGE).parts]
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package[:len(package) - (node.level - 1)]
+                module = ".".join(base + ([node.module] if node.module else []))
+            else:
+                module = node.module or ""
+            if module == "squeaklab":          # from .. import x: x may be a folder
+                yield from (f"squeaklab.{a.name}" for a in node.names)
+            elif module.startswith("squeaklab."):
+                yield module
+        elif isinstance(node, ast.Import):
+            yield from (a.name for a in node.names if a.name.startswith("squeaklab"))
+
+
+def _sources(folder: str):
+    return sorted((PACKAGE / folder).glob("*.py"))
+
+
+def test_every_folder_has_a_rule():
+    assert FOLDERS == set(ALLOWED)
+
+
+@pytest.mark.parametrize("folder", sorted(ALLOWED))
+def test_imports_follow_the_data(folder):
+    for path in _sources(folder):
+        for module in _imports(path):
+            if module == "squeaklab":          # the lazy public API, for simulate and friends
+                continue
+            target = module.split(".")[1]
+            if target not in FOLDERS:
+                assert target == "__version__", (path.name, module)
+                continue
+            assert target == folder or target in ALLOWED[folder], f"{folder}/{path.name} imports {module}"
+
+
+def test_only_the_report_package_draws():
+    for path in PACKAGE.rglob("*.py"):
+        if path.parent.name == "report":
+            continue
+        text = path.read_text()
+        assert "matplotlib" not in text.replace("report", ""), path
+
+
+def _compiled_modules():
+    """Every module that defines numba kernels: the core, and the analysis' ``_*_core``."""
+    return [p for p in PACKAGE.rglob("*.py")
+            if "@kernel" in p.read_text() or "@inline_kernel" in p.read_text()]
+
+
+def test_compiled_kernel_modules_import_only_numpy_numba_and_the_core():
+    modules = _compiled_modules()
+    assert {p.name for p in modules} >= {"rkf45.py", "model.py", "linear.py", "forcing.py",
+                                          "_pitch_core.py", "_signal_core.py"}
+    allowed = set(sys.stdlib_module_names) | {"numpy", "numba"}
+    for path in modules + _sources("core"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level:
+                module = node.module or ""
+                inside_core = node.level == 1 and path.parent.name == "core"
+                assert inside_core or module.startswith("core"), (path.name, module)
+            elif isinstance(node, ast.ImportFrom):
+                assert node.module.split(".")[0] in allowed, (path.name, node.module)
+            elif isinstance(node, ast.Import):
+                for alias in node.names:
+                    assert alias.name.split(".")[0] in allowed, (path.name, alias.name)
+
+
+def test_sweep_columns_are_the_typed_results_fields():
+    from dataclasses import fields
+
+    from squeaklab.analysis.run_analysis import DesignMetrics
+    from squeaklab.analysis.squeak import SqueakRow
+    from squeaklab.sweep.worker import RESULT_COLUMNS, RUN_COLUMNS
+
+    expected = [f.name for f in fields(SqueakRow)] + [f.name for f in fields(DesignMetrics)] + list(RUN_COLUMNS)
+    assert list(RESULT_COLUMNS) == expected
+    assert len(set(RESULT_COLUMNS)) == len(RESULT_COLUMNS)
