@@ -59,17 +59,15 @@ def _penetration(y, clearance_m):
 
 
 @kernel
-def rk_step(t, y, h, work, impact_velocity, problem, track_penetration):
-    """One embedded step from (t, y) with work.k[0] = f(t, y) already set.
+def rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, table, knots_per_s,
+            track_penetration):
+    """One embedded step from (t, y) with k[0] = f(t, y) already set.
 
-    ``work`` is the step's scratch (``_work``), ``problem`` the run's (model, forcing table,
-    knots per second). Writes the 5th-order solution into ``y_new`` and the error estimate
-    into ``err``. Returns the deepest penetration over the stages when ``track_penetration``
-    is set (else -inf): Fehlberg's stage 2 has zero weight in both solutions, so a contact
+    Writes the 5th-order solution into ``y_new`` and the error estimate into ``err``.
+    Returns the deepest penetration over the stages when ``track_penetration`` is set
+    (else -inf): Fehlberg's stage 2 has zero weight in both solutions, so a contact
     force felt only there would be invisible to the error estimate.
     """
-    k, y_new, y_stage, err, ev = work
-    model, table, knots_per_s = problem
     n = y.shape[0]
     deepest = -math.inf
     for s in range(1, N_STAGES):
@@ -161,12 +159,10 @@ def _onset_fraction(h, y, f0, y1, f1, clearance, y_interp):
 
 
 @kernel
-def _write_samples(t, t_new, h_step, y, work, f_new, impact_velocity, problem, counters, out,
-                   t_first_sample, sample_rate_hz):
+def _write_samples(t, t_new, h_step, y, k, y_new, f_new, impact_velocity, model, table,
+                   knots_per_s, counters, out, t_first_sample, sample_rate_hz, y_interp):
     """Every output sample in (t, t_new], from this step's interpolant (f(t, y) is k[0];
     the row view is only taken when a sample is due: most steps write none)."""
-    k, y_new, y_interp, _, _ = work
-    model, table, knots_per_s = problem
     n_out = out.shape[0]
     while counters[L.COUNT_NEXT_SAMPLE] < n_out:
         idx = counters[L.COUNT_NEXT_SAMPLE]
@@ -198,44 +194,6 @@ def _start_contact(t, y, model, counters, onsets):
     return impact_velocity, 0.1 * peak / impact_velocity
 
 
-@inline_kernel
-def _work():
-    """The step's scratch arrays: stages k, the new solution, a stage (or interpolated)
-    state, the error estimate and one evaluation record; allocated once per call."""
-    return (np.empty((N_STAGES, 6)), np.empty(6), np.empty(6), np.empty(6), np.empty(L.N_EV))
-
-
-@inline_kernel
-def _f(t, y, impact_velocity, problem, ev, dydt):
-    """dydt = f(t, y) through the evaluation record ``ev``."""
-    model, table, knots_per_s = problem
-    evaluate(t, y, impact_velocity, model, table, knots_per_s, ev)
-    _derivative(y, ev, dydt)
-
-
-@inline_kernel
-def _try_step(t, y, h, work, impact_velocity, problem, settings, free_flight):
-    """A trial step of length h; returns its error norm (<= 1: accept). A free-flight step
-    that reaches deeper than ONSET_OVERSHOOT_M into the cup is charged OVERSHOOT_NORM."""
-    deepest = rk_step(t, y, h, work, impact_velocity, problem, free_flight)
-    norm = _error_norm(y, work[1], work[3], settings)
-    if free_flight and deepest > ONSET_OVERSHOOT_M and norm <= 1.0:
-        norm = OVERSHOOT_NORM   # reached too deep into the cup: retry shorter
-    return norm
-
-
-@inline_kernel
-def _redo_to_onset(t, y, h_step, work, f_new, impact_velocity, problem, clearance):
-    """The force switched on inside this step, so its interpolant is poor past the onset.
-    Locate the onset on it, then redo the step up to there: that part is free flight, so the
-    state at the onset (and delta-dot(-)) comes out right. Returns the shortened step."""
-    k, y_new, y_stage, _, ev = work
-    h_step *= _onset_fraction(h_step, y, k[0], y_new, f_new, clearance, y_stage)
-    rk_step(t, y, h_step, work, impact_velocity, problem, False)
-    _f(t + h_step, y_new, impact_velocity, problem, ev, f_new)
-    return h_step
-
-
 @kernel
 def integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s, settings,
               out, t_first_sample, sample_rate_hz):
@@ -247,15 +205,14 @@ def integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s,
     sample index and the status (layout.STATUS_*) from one call to the next; ``onsets``
     (rows of layout.ONSET_*) logs the first contact onsets. Returns nothing: on failure
     the status says why and ``state`` holds the last accepted point.
-
-    The loop only controls the step: ``_try_step`` tries one, ``_redo_to_onset`` shortens
-    one that starts a contact, ``_write_samples`` fills the output from its interpolant.
     """
-    problem = (model, table, knots_per_s)
-    work = _work()
-    k, y_new, _, _, ev = work
     y = np.empty(6)
+    y_new = np.empty(6)
+    y_stage = np.empty(6)
+    err = np.empty(6)
+    k = np.empty((N_STAGES, 6))
     f_new = np.empty(6)
+    ev = np.empty(L.N_EV)
 
     t = state[L.STATE_T]
     for i in range(6):
@@ -269,7 +226,8 @@ def integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s,
     if counters[L.COUNT_NEXT_SAMPLE] == 0 and out.shape[0] > 0:   # the initial state is sample 0
         write_sample(t, y, impact_velocity, model, table, knots_per_s, out[0])
         counters[L.COUNT_NEXT_SAMPLE] = 1
-    _f(t, y, impact_velocity, problem, ev, k[0])
+    evaluate(t, y, impact_velocity, model, table, knots_per_s, ev)
+    _derivative(y, ev, k[0])
     previous_rejected = False
     status = L.STATUS_RUNNING
 
@@ -279,7 +237,11 @@ def integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s,
             break
         h, last = _step_length(t, h, t_end, max_step)
         free_flight = _penetration(y, clearance) <= 0.0
-        norm = _try_step(t, y, h, work, impact_velocity, problem, settings, free_flight)
+        deepest = rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, table,
+                          knots_per_s, free_flight)
+        norm = _error_norm(y, y_new, err, settings)
+        if free_flight and deepest > ONSET_OVERSHOOT_M and norm <= 1.0:
+            norm = OVERSHOOT_NORM   # reached too deep into the cup: retry shorter
         if not (norm <= 1.0):
             counters[L.COUNT_REJECTED] += 1
             h = _shrunk_step(h, norm)
@@ -290,19 +252,27 @@ def integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s,
             continue
 
         t_new = t_end if last else t + h
-        _f(t_new, y_new, impact_velocity, problem, ev, f_new)
+        evaluate(t_new, y_new, impact_velocity, model, table, knots_per_s, ev)
+        _derivative(y_new, ev, f_new)
         h_step = t_new - t
         onset = free_flight and _penetration(y_new, clearance) > 0.0
         if onset:
-            h_step = _redo_to_onset(t, y, h_step, work, f_new, impact_velocity, problem, clearance)
+            # The force switched on inside this step, so its interpolant is poor past the
+            # onset. Locate the onset on it, then redo the step up to there: that part is
+            # free flight, so the state at the onset (and delta-dot(-)) comes out right.
+            h_step *= _onset_fraction(h_step, y, k[0], y_new, f_new, clearance, y_stage)
+            rk_step(t, y, h_step, k, y_new, y_stage, err, ev, impact_velocity, model, table,
+                    knots_per_s, False)
             t_new = t + h_step
+            evaluate(t_new, y_new, impact_velocity, model, table, knots_per_s, ev)
+            _derivative(y_new, ev, f_new)
             last = False
             onset = _penetration(y_new, clearance) > 0.0
 
         if t_first_sample + counters[L.COUNT_NEXT_SAMPLE] / sample_rate_hz <= t_new:
             # most steps are far shorter than the sample interval: test before the call
-            _write_samples(t, t_new, h_step, y, work, f_new, impact_velocity, problem, counters, out,
-                           t_first_sample, sample_rate_hz)
+            _write_samples(t, t_new, h_step, y, k, y_new, f_new, impact_velocity, model, table,
+                           knots_per_s, counters, out, t_first_sample, sample_rate_hz, y_stage)
         counters[L.COUNT_ACCEPTED] += 1
         t = t_end if last else t_new
         for i in range(6):
@@ -312,7 +282,8 @@ def integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s,
             h = _grown_step(h, norm, previous_rejected)
         if onset:
             impact_velocity, h_contact = _start_contact(t, y, model, counters, onsets)
-            _f(t, y, impact_velocity, problem, ev, k[0])
+            evaluate(t, y, impact_velocity, model, table, knots_per_s, ev)
+            _derivative(y, ev, k[0])
             h = min(h, h_contact)
         previous_rejected = False
 
