@@ -18,7 +18,7 @@ ALLOWED = {
     "simulation": {"base", "core", "inputs"},
     "analysis": {"base", "core", "inputs"},
     "linear": {"base", "core", "inputs", "analysis"},
-    "sound": {"base", "analysis"},
+    "sound": {"base", "inputs", "analysis"},
     "report": {"base", "inputs", "simulation", "analysis", "linear", "sound"},
     "sweep": {"base", "inputs", "simulation", "analysis", "linear", "report"},
 }

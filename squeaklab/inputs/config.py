@@ -1,9 +1,10 @@
 """The simulation config: one schema drives validation, defaults and ``squeaklab config``.
 
-A config is a nested dict ``{section: {key: value}}`` with unit-suffixed keys in SI units.
-``resolve_config`` takes a TOML path, a (partial) dict or nothing, plus ``section.key=value``
-overrides, and returns the complete, validated dict; every error is a ``ConfigError``
-whose message names the field, the value and what is allowed.
+A config is given as a nested dict ``{section: {key: value}}`` (or TOML) with
+unit-suffixed keys in SI units. ``resolve_config`` takes a TOML path, a (partial) dict or
+nothing, plus ``section.key=value`` overrides, and returns the complete, validated, frozen
+``Config``; every error is a ``ConfigError`` whose message names the field, the value and
+what is allowed. ``argument`` checks a Python keyword argument by the same rules.
 
 Every number has a physical range, not only a sign, so that a typo (a head radius in mm,
 a 400-digit integer) is refused before anything is computed. The ranges are generous
@@ -279,15 +280,10 @@ class _ConfigBase:
         """The part that determines the result (no run-only sections): what sweeps hash."""
         return {s: getattr(self, s).as_dict() for s in SECTIONS if s not in RUN_ONLY_SECTIONS}
 
-    def value(self, key: str):
-        """The value of ``section.key``."""
-        section, _, leaf = key.partition(".")
-        return getattr(getattr(self, section), leaf)
-
     def with_values(self, changes: Mapping[str, Any]) -> "Config":
-        """This config with some ``section.key`` values changed, validated again (derived
-        values that were defaults follow, e.g. the head mass a swept radius implies, only when
-        the change is made on the raw config: see ``resolve_config``)."""
+        """This config with some ``section.key`` values changed, validated again. Values that
+        were derived (material properties, the solid-head mass) are kept as they are: to have
+        them follow a changed key, resolve the raw config with it instead (sweeps do)."""
         return resolve_config(self.as_dict(), dict(changes))
 
 

@@ -6,8 +6,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.compare import F0Set, compare, f0_of_recording, f0_of_run
+from ..analysis.compare import RANGE_HZ, F0Set, compare, f0_of_recording, f0_of_run
 from ..analysis.literature import MEASURED_SQUEAKS
+from ..base import files
 from ..base.errors import SqueaklabError, name
 from .document import si, si_range
 from .style import colormap, log_axis, subplots, write_png
@@ -53,13 +54,11 @@ def figure(sets: list[F0Set], table: dict):
     distribution of each run and recording (one colour each, the same in both panels)."""
     from matplotlib.lines import Line2D
 
-    from ..analysis.compare import RANGE_HZ
-
     colours = colormap("tab10")
     palette = [colours(i) for i in (0, 3, 4, 5, 6, 8, 9)]      # none of the settings' hues
     own = {s.label: palette[i % len(palette)] for i, s in enumerate(sets)}
     fig, (ax, tracks) = subplots(1, 2, figsize=(15, 0.42 * (len(MEASURED_SQUEAKS) + len(sets)) + 3),
-                                     gridspec_kw={"width_ratios": [2.2, 1.5]}, layout="constrained")
+                                 gridspec_kw={"width_ratios": [2.2, 1.5]}, layout="constrained")
     labels = []
     y = 0
     for m in MEASURED_SQUEAKS:
@@ -103,8 +102,6 @@ def figure(sets: list[F0Set], table: dict):
 
 
 def write_comparison(sets: list[F0Set], out: Path, overwrite: bool = False) -> Path:
-    from ..base import files
-
     table = compare(sets)
     words = sentences(table)
 
@@ -134,7 +131,6 @@ def compare_files(run_paths: list, recording_paths: list, out, *, channel: int |
                   overwrite: bool = False) -> tuple[Path, list[str]]:
     """Load the runs and recordings, compare them and write the folder ``out``; returns
     (folder, the comparison in sentences)."""
-    from ..base import files
     from ..sound.recordings import read_recording
     from ..simulation.result import load_result
 

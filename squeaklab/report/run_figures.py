@@ -334,7 +334,7 @@ def stick_slip(a):
     r = a.run
     s = a.settled
     fig, ax = subplots(3, 1, figsize=(10, 8.2), sharex=True,
-                           gridspec_kw={"height_ratios": [1.6, 1, 1]})
+                       gridspec_kw={"height_ratios": [1.6, 1, 1]})
     used = len(w.duty) * int(round(w.window_s * a.vibration.sample_rate_Hz))   # whole windows
     speed = np.linalg.norm(r.sliding_velocity_m_s[s:s + used], axis=1)
     edges_t = np.r_[w.start_s, w.start_s[-1] + w.window_s] if w.start_s.size else np.array([0.0, 1.0])

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..base import files
 from ..inputs.config import resolve_config
 from ..linear.stability import (DEFAULT_POINTS, CriticalFriction, DampingCalibration, StabilityMap,
                                 calibrate_damping, critical_friction, stability)
@@ -17,8 +18,7 @@ from .style import subplots, write_png
 def stability_figure(m, critical=None, run_track=None):
     """Growth rate and frequency of the modes over the gait, with the steady-sliding state
     that explains them."""
-    fig, ax = subplots(3, 1, figsize=(9, 8.4), sharex=True,
-                           gridspec_kw={"height_ratios": [1.2, 1.2, 1]})
+    fig, ax = subplots(3, 1, figsize=(9, 8.4), sharex=True, gridspec_kw={"height_ratios": [1.2, 1.2, 1]})
     t = m.time_s
     for axis in ax:
         for a0, a1 in spans(t, m.unstable):
@@ -99,8 +99,6 @@ def write_stability(m: StabilityMap, out, *, critical: CriticalFriction | None =
                     overwrite: bool = False) -> Path:
     """``out/`` with stability.csv, stability.json and stability.png (see ``figure``).
     ``run_track`` is an optional (time_s, f0_Hz) of a simulated run to overlay."""
-    from ..base import files
-
     summary = m.summary()
     if critical is not None:
         summary["critical_friction"] = critical.summary()
@@ -121,8 +119,6 @@ def stability_report(config=None, *, overrides=None, out, points: int = DEFAULT_
     """``squeaklab stability``: the map (with the calibrated damping when ``target_friction``
     is given), optionally the critical friction and a run's f0 overlay, written to ``out``.
     Returns (folder, summary lines)."""
-    from ..base import files
-
     cfg = resolve_config(config, overrides)
     files.check_output(out, overwrite=overwrite, folder=True,
                        inputs=[p for p in (config if isinstance(config, (str, Path)) else None,

@@ -320,6 +320,7 @@ def simulate(config: Mapping | str | Config | None = None, *, overrides=None, ga
     arrays = _arrays(run.out[:n_done], time_s, setup.gait)
     run.out = None        # the sample table is the run's largest allocation: free it now
     result = Result(arrays, _metadata(setup, start, n_out, run, failure))
+    result.config, result.derived = setup.config, setup.derived
     if failure is not None:
         raise IntegrationError(failure, result)
     return result

@@ -52,6 +52,8 @@ class Result:
     def complete(self) -> bool:
         return bool(self.metadata.get("complete", False))
 
+    # Typed views, computed on first use; whoever made the Result with them at hand (simulate,
+    # load_result) sets them (a cached_property may be assigned).
     @functools.cached_property
     def config(self):
         """The run's resolved config (a ``Config``; ``metadata["config"]`` is its plain data)."""
@@ -133,7 +135,8 @@ def _check_arrays(headers: dict, where: str) -> None:
         raise _fail(where, "its metadata is not a JSON text")
 
 
-def _check_metadata(metadata, where: str) -> dict:
+def _check_metadata(metadata, where: str):
+    """The metadata, with its config filled in, and that config as a ``Config``."""
     from ..inputs.config import resolve_config
     from ..base.errors import SqueaklabError
 
@@ -148,10 +151,11 @@ def _check_metadata(metadata, where: str) -> dict:
     if not (metadata["sample_rate_Hz"] > 0 and math.isfinite(metadata["sample_rate_Hz"])):
         raise _fail(where, f"its sample rate {metadata['sample_rate_Hz']!r} is not a positive number")
     try:
-        metadata["config"] = resolve_config(metadata["config"]).as_dict()
+        config = resolve_config(metadata["config"])
     except SqueaklabError as exc:
         raise _fail(where, f"its config is not valid ({exc})") from None
-    return metadata
+    metadata["config"] = config.as_dict()
+    return metadata, config
 
 
 def load_result(path: str | Path, budget_MiB: float = 0.0) -> Result:
@@ -204,4 +208,7 @@ def load_result(path: str | Path, budget_MiB: float = 0.0) -> Result:
         metadata = json.loads(text)
     except json.JSONDecodeError:
         raise _fail(where, "its metadata is not valid JSON") from None
-    return Result(arrays, _check_metadata(metadata, where))
+    metadata, config = _check_metadata(metadata, where)
+    result = Result(arrays, metadata)
+    result.config = config            # resolved once, by the check
+    return result

@@ -80,17 +80,14 @@ def resample(signal: np.ndarray, fs_in: float, fs_out: int) -> np.ndarray:
 
 def _check(axis, repeat, rate, gain, peak_dbfs):
     from ..analysis.vibration import CHANNEL_LAYOUTS
+    from ..inputs.config import INT, argument
 
-    if axis not in CHANNEL_LAYOUTS:
-        raise ParameterError("axis", axis, f"must be one of {', '.join(CHANNEL_LAYOUTS)}")
-    if rate not in RATES_HZ:
-        raise ParameterError("rate", rate, f"must be one of {', '.join(map(str, RATES_HZ))}")
-    if isinstance(repeat, bool) or not isinstance(repeat, (int, np.integer)) or not 1 <= repeat <= MAX_REPEAT:
-        raise ParameterError("repeat", repeat, f"must be a whole number in [1, {MAX_REPEAT}]")
+    argument("axis", axis, choices=tuple(CHANNEL_LAYOUTS))
+    argument("rate", rate, choices=RATES_HZ)
+    argument("repeat", repeat, INT, 1, MAX_REPEAT)
     if gain is not None and not (isinstance(gain, (int, float)) and math.isfinite(gain) and gain > 0):
         raise ParameterError("gain_m_s2_per_full_scale", gain, "must be a finite number > 0 (m/s² per full scale)")
-    if not (isinstance(peak_dbfs, (int, float)) and -60.0 <= peak_dbfs <= 0.0):
-        raise ParameterError("peak_dbfs", peak_dbfs, "must be in [-60, 0] dBFS")
+    argument("peak_dbfs", peak_dbfs, low=-60.0, high=0.0, unit="dBFS")
 
 
 def listening_signal(run, *, axis="principal", repeat: int = 1, rate: int = 48_000,
