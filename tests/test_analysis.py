@@ -195,14 +195,17 @@ def test_weighted_median():
 
 def test_squeak_summary_per_gait_phase():
     """A constructed run: a loud 2.5 kHz squeak in stance (high load) and a quieter
-    1.2 kHz one in swing; the phase rule, medians and energy-weighted dominant f0 follow."""
+    1.2 kHz one in swing; the phase rule, medians and energy-weighted dominant f0 follow.
+    The head slides (2 rad/s) under the default Stribeck friction, so the linear map calls
+    every frame self-excited."""
     fs = 200_000
     t = np.arange(int(1.0 * fs)) / fs
     stance = t < 0.6
     load = np.where(stance, 3000.0, 300.0)
     vib = np.where(stance, 100.0 * np.sin(2 * np.pi * 2500 * t), 10.0 * np.sin(2 * np.pi * 1200 * t))
     acc = np.outer(vib, [0.0, 1.0, 0.0])
-    run = synthetic_result(t, acceleration_m_s2=acc, load_N=np.outer(load, [0.0, 0.0, 1.0]))
+    run = synthetic_result(t, acceleration_m_s2=acc, load_N=np.outer(load, [0.0, 0.0, 1.0]),
+                           angular_velocity_rad_s=np.tile([2.0, 0.0, 0.0], (t.size, 1)))
     s = squeak_summary(run)
     assert s.squeaks and s.stance_threshold_N == pytest.approx(300 + 0.25 * 2700)
     assert s.stance.f0_median_Hz == pytest.approx(2500, rel=1e-3)
@@ -312,3 +315,28 @@ def test_envelope_range_of_a_sine_is_twice_its_amplitude():
     t = np.arange(fs // 10) / fs
     lo, hi = loads.sliding_envelope(3.0 * np.sin(2 * np.pi * 2500 * t), fs, 0.005)  # crests on samples
     assert np.allclose((hi - lo)[1000:-1000], 6.0, rtol=1e-3)
+
+
+# --- the self-excited verdict ---------------------------------------------------------------
+
+def test_default_stribeck_run_squeaks_by_negative_slope(default_run):
+    s = squeak_summary(default_run)
+    assert s.squeaks and [p.kind for p in s.phases()] == ["squeak"] * 3
+    assert {p.mechanism for p in s.phases()} == {"negative slope"}
+    assert s.whole.squeak_s == pytest.approx(s.whole.sounding_s)
+
+
+def test_flat_friction_rings_but_does_not_squeak():
+    """static = dynamic: no negative slope, and the linear map is neutral (growth ~0.03 1/s,
+    against the 10 1/s of self-excitation); the pendulum mode still rings after the start."""
+    s = squeak_summary(squeaklab.simulate({"friction": {"static": 0.1, "dynamic": 0.1}}))
+    assert not s.squeaks and s.whole.kind == "ringing" and s.whole.squeak_s == 0.0
+    assert s.whole.sounding_s > 0.9 and s.whole.mechanism == ""
+
+
+@pytest.mark.parametrize("period_s, kind", [(1.0, "silent"), (0.1, "ringing")])
+def test_frictionless_runs_never_squeak(period_s, kind):
+    """Without friction nothing feeds the vibration: silent on the ISO cycle; on a ten times
+    faster cycle the gait itself rings the undamped pendulum mode (a tone, not a squeak)."""
+    s = squeak_summary(squeaklab.simulate({"friction": {"law": "none"}, "gait": {"period_s": period_s}}))
+    assert not s.squeaks and s.whole.kind == kind and s.whole.squeak_s == 0.0

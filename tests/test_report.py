@@ -20,7 +20,7 @@ def default_report(tmp_path_factory, default_run):
     run_path = default_run.save(folder / "default.npz")
     result = run_cli("analyze", run_path, "--at", "0.5", "--at", "0.7")
     assert result.exit_code == 0, result.output
-    assert "squeaks yes, dominant f0" in result.stdout
+    assert "squeaks yes (negative slope), dominant f0" in result.stdout
     return folder / "default-report", run_path
 
 
@@ -39,9 +39,9 @@ def test_html_is_rendered_with_no_markdown_left(default_report):
     text = re.sub(r"<[^>]+>", " ", re.sub(r'src="data:[^"]+"', "", page))
     for syntax in ("**", "|---", "![", "](figures", "\n# ", "\n- "):
         assert syntax not in text, syntax
-    assert "<strong>Squeaks: yes.</strong>" in page and "<table>" in page
+    assert "<strong>Squeaks: yes</strong>" in page and "<table>" in page
     md = (out / "report.md").read_text()
-    assert "**Squeaks: yes.**" in md and "| phase |" in md
+    assert "**Squeaks: yes**" in md and "| phase |" in md
 
 
 def test_report_numbers_are_written_for_people(default_report):

@@ -193,8 +193,9 @@ def test_time_domain_follows_the_map_below_and_above_the_critical_friction(calib
         cfg = {"support": {"damping_N_s_m": damping},
                "friction": {"static": factor * critical, "dynamic": factor * critical * 2 / 3}}
         assert stability(cfg).unstable.any() == (factor > 1)
-        verdicts[factor] = squeak_summary(squeaklab.simulate(cfg)).squeaks
-    assert verdicts == {0.8: False, 1.2: True}
+        summary = squeak_summary(squeaklab.simulate(cfg))
+        verdicts[factor] = (summary.squeaks, summary.whole.kind == "squeak", summary.whole.mechanism)
+    assert verdicts == {0.8: (False, False, ""), 1.2: (True, True, "negative slope")}
 
 
 def test_map_of_the_default_gait_and_its_files(tmp_path):

@@ -18,7 +18,9 @@ from squeaklab.sweep.spec import parse_param
 
 from clirun import assert_one_line_error, run_cli
 
-QUICK = ["gait.period_s=0.1"]                       # a 100 ms "cycle": ~0.3 s per case
+# a 100 ms "cycle" (~0.3 s per case) with a slow Stribeck decay: at the ten times faster
+# sliding the default decay (50 s/m) leaves no friction slope, and the tone would be ringing
+QUICK = ["gait.period_s=0.1", "friction.xi_s_m=5"]
 FOUR = ["implant.head_radius_m=0.014,0.018", "friction.static=0.15,0.3"]
 
 
@@ -79,7 +81,7 @@ def test_a_different_sweep_is_refused_in_an_existing_folder(serial_sweep):
 
 def test_kill_9_mid_sweep_then_rerun_gives_the_whole_table(tmp_path):
     params = ["--param", "friction.static=0.12,0.15,0.2,0.25,0.3,0.35"]
-    common = ["sweep", "--set", QUICK[0], *params, "--executor", "serial", "--quiet"]
+    common = ["sweep", *[a for q in QUICK for a in ("--set", q)], *params, "--executor", "serial", "--quiet"]
     out = tmp_path / "killed"
     proc = subprocess.Popen([sys.executable, "-m", "squeaklab.cli", *common, "--out", str(out)],
                             start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -126,14 +128,14 @@ def test_time_domain_critical_friction_by_bisection(tmp_path):
     """With support damping the onset lies inside the range; without it the seed model
     squeaks at the lowest friction searched (as the linear map says)."""
     out = tmp_path / "critical"
-    # on this 10x faster gait the head slides 10x faster, the Stribeck slope is weaker, and
-    # 100 N s/m puts the linear onset at 0.34
-    spec = build_spec(overrides=QUICK, params=["support.damping_N_s_m=0,100"])
+    # 300 N s/m puts the linear onset at 0.105; in the time domain the onset sits higher, since
+    # on this fast cycle the unstable stretches are short and a squeak must last 30 ms
+    spec = build_spec(overrides=QUICK, params=["support.damping_N_s_m=0,300"])
     outcome = run_sweep(spec, out, executor="process", workers=2,
                         critical=CriticalSearch(0.05, 0.6, 0.02))
     rows = {row["support.damping_N_s_m"]: row for row in outcome.critical}
     assert rows[0]["status"] == "squeaks at the lowest friction searched" and rows[0]["critical_friction"] is None
-    damped = rows[100]
+    damped = rows[300]
     assert damped["status"] == "found" and 0.05 < damped["critical_friction"] <= 0.6
     assert damped["bracket_high"] - damped["bracket_low"] <= 0.02
     import pandas
@@ -141,8 +143,8 @@ def test_time_domain_critical_friction_by_bisection(tmp_path):
     frame = pandas.read_csv(out / "critical_friction.csv")
     assert list(frame["status"]) == [rows[0]["status"], "found"]
     trials = table(out)
-    below = trials[(trials["support.damping_N_s_m"] == 100) & (trials["friction.static"] < damped["bracket_low"] + 1e-9)]
-    above = trials[(trials["support.damping_N_s_m"] == 100) & (trials["friction.static"] >= damped["critical_friction"])]
+    below = trials[(trials["support.damping_N_s_m"] == 300) & (trials["friction.static"] < damped["bracket_low"] + 1e-9)]
+    above = trials[(trials["support.damping_N_s_m"] == 300) & (trials["friction.static"] >= damped["critical_friction"])]
     assert not below["squeaks"].any() and above["squeaks"].all()
 
 

@@ -6,7 +6,7 @@ import math
 import numpy as np
 
 from .paths import unit
-from .intervals import intervals_where  # noqa: F401  (part of this module's API)
+from ..base.intervals import intervals_where  # noqa: F401  (part of this module's API)
 
 
 def sliding_envelope(signal, fs: float, window_s: float = 0.005) -> tuple[np.ndarray, np.ndarray]:

@@ -23,6 +23,7 @@ import numpy as np
 from .bands import squeak_f0_band
 from .pitch import F0Track, track_f0
 from .section import Section
+from ..linear.stability import SELF_EXCITED_GROWTH_1_S, stability_of_run
 from .verdict import MIN_LEVEL_BY_UNIT, Verdict, squeak_verdict
 
 STANCE_LOAD_FRACTION = 0.25
@@ -34,7 +35,10 @@ class PhaseSqueak:
     """The squeak of one gait phase (or of the whole cycle)."""
     phase: str
     analysed_s: float            # settled time in this phase
-    sounding_s: float
+    sounding_s: float            # tonal (see ``verdict``)
+    squeak_s: float              # tonal and self-excited
+    kind: str                    # 'squeak', 'ringing' (tonal, not self-excited) or 'silent'
+    mechanism: str               # of a squeak: 'negative slope', 'mode coupling' ('' otherwise)
     f0_median_Hz: float          # nan when nothing sounds
     f0_p5_Hz: float
     f0_p95_Hz: float
@@ -51,6 +55,11 @@ class SqueakRow(Section):
     """The squeak answer as the flat numbers a sweep tabulates (SI units); the per-phase
     fields are None for a recording (no gait), nan for a phase that does not sound."""
     squeaks: bool
+    kind: str
+    kind_stance: str | None
+    kind_swing: str | None
+    mechanism: str
+    squeak_s: float
     f0_median_Hz: float
     f0_stance_Hz: float | None
     f0_swing_Hz: float | None
@@ -87,7 +96,8 @@ class SqueakSummary:
 
         w, stance, swing = self.whole, self.stance, self.swing
         return SqueakRow(
-            squeaks=self.squeaks, f0_median_Hz=w.f0_median_Hz,
+            squeaks=self.squeaks, kind=w.kind, kind_stance=of(stance, "kind"), kind_swing=of(swing, "kind"),
+            mechanism=w.mechanism, squeak_s=w.squeak_s, f0_median_Hz=w.f0_median_Hz,
             f0_stance_Hz=of(stance, "f0_median_Hz"), f0_swing_Hz=of(swing, "f0_median_Hz"),
             f0_dominant_Hz=w.f0_dominant_Hz, f0_dominant_stance_Hz=of(stance, "f0_dominant_Hz"),
             f0_dominant_swing_Hz=of(swing, "f0_dominant_Hz"), sounding_s=w.sounding_s,
@@ -107,6 +117,7 @@ class SqueakAnalysis:
     verdict: Verdict
     summary: SqueakSummary
     stance: np.ndarray | None            # per frame, or None (a recording)
+    excitation: object = None            # the frames' StabilityMap (runs), or None
 
 
 def weighted_median(values: np.ndarray, weights: np.ndarray) -> float:
@@ -118,15 +129,30 @@ def weighted_median(values: np.ndarray, weights: np.ndarray) -> float:
     return float(values[order][np.searchsorted(cumulative, 0.5 * cumulative[-1])])
 
 
-def _phase(name: str, mask: np.ndarray, track: F0Track, sounding: np.ndarray) -> PhaseSqueak:
+def _kind(squeak_s: float, sounding_s: float, min_duration_s: float) -> str:
+    if squeak_s >= min_duration_s:
+        return "squeak"
+    return "ringing" if sounding_s >= min_duration_s else "silent"
+
+
+def _phase(name: str, mask: np.ndarray, track: F0Track, verdict: Verdict, mechanisms) -> PhaseSqueak:
+    """The phase's numbers: its pitch is that of its tone (the sounding frames); ``kind``
+    says whether that tone is a squeak (self-excited), ringing or nothing."""
     hop = track.hop_s
-    keep = mask & sounding
+    keep = mask & verdict.sounding
+    squeak = mask & verdict.squeak
+    sounding_s, squeak_s = float(keep.sum() * hop), float(squeak.sum() * hop)
+    kind = _kind(squeak_s, sounding_s, verdict.thresholds["min_duration_s"])
+    mechanism = ""
+    if kind == "squeak" and mechanisms is not None:
+        names, counts = np.unique(np.asarray(mechanisms)[squeak], return_counts=True)
+        mechanism = str(names[np.argmax(counts)])
     f0 = track.f0_Hz[keep]
     level = track.level[keep]
     if f0.size == 0:
         nan = float("nan")
-        return PhaseSqueak(name, float(mask.sum() * hop), 0.0, nan, nan, nan, nan, nan)
-    return PhaseSqueak(name, float(mask.sum() * hop), float(f0.size * hop), float(np.median(f0)),
+        return PhaseSqueak(name, float(mask.sum() * hop), 0.0, squeak_s, kind, mechanism, nan, nan, nan, nan, nan)
+    return PhaseSqueak(name, float(mask.sum() * hop), sounding_s, squeak_s, kind, mechanism, float(np.median(f0)),
                        float(np.percentile(f0, 5)), float(np.percentile(f0, 95)),
                        weighted_median(f0, level ** 2), float(np.sqrt(np.mean(level ** 2))))
 
@@ -140,12 +166,16 @@ def stance_frames(frame_times_s: np.ndarray, run) -> tuple[np.ndarray, float]:
 
 
 def summarize(track: F0Track, verdict: Verdict, unit: str, stance: np.ndarray | None = None,
-              stance_threshold_N: float | None = None) -> SqueakSummary:
+              stance_threshold_N: float | None = None, mechanisms=None) -> SqueakSummary:
     everywhere = np.ones(track.time_s.size, dtype=bool)
-    whole = _phase("whole", everywhere, track, verdict.sounding)
-    phases = (None, None) if stance is None else (_phase("stance", stance, track, verdict.sounding),
-                                                  _phase("swing", ~stance, track, verdict.sounding))
-    rule = {**verdict.thresholds, "dominant_f0": "median of f0 weighted by frame energy"}
+    whole = _phase("whole", everywhere, track, verdict, mechanisms)
+    phases = (None, None) if stance is None else (_phase("stance", stance, track, verdict, mechanisms),
+                                                  _phase("swing", ~stance, track, verdict, mechanisms))
+    rule = {**verdict.thresholds, "dominant_f0": "median of f0 weighted by frame energy",
+            "self_excited": (f"the frame's linear map (its load, angular velocity and delta-dot(-) frozen) "
+                             f"has a mode growing at >= {SELF_EXCITED_GROWTH_1_S:g} 1/s"
+                             if mechanisms is not None else "not judged (a recording): every tone counts"),
+            "kind": "squeak: self-excited tone >= min_duration_s; ringing: a tone that is not; else silent"}
     if stance is not None:
         rule["stance"] = (f"|load| ≥ min + {STANCE_LOAD_FRACTION:g} (max − min) of the run's load "
                           f"({stance_threshold_N:.4g} N)")
@@ -155,13 +185,19 @@ def summarize(track: F0Track, verdict: Verdict, unit: str, stance: np.ndarray | 
 
 def analyze_squeak(signal, fs: float, unit: str, t0: float = 0.0, run=None) -> SqueakAnalysis:
     """Track, judge and summarise ``signal`` (N,) or (N, channels) starting at time ``t0``;
-    with ``run`` (its Result) the frames are also split into stance and swing."""
+    with ``run`` (its Result) the frames are also split into stance and swing and judged
+    self-excited or not by the run's linear stability at each frame."""
     fmin, fmax = squeak_f0_band(fs)
     track = track_f0(signal, fs, fmin, fmax, min_level=MIN_LEVEL_BY_UNIT[unit])
     track.time_s = track.time_s + t0
-    verdict = squeak_verdict(track)
-    stance, threshold = (None, None) if run is None else stance_frames(track.time_s, run)
-    return SqueakAnalysis(track, verdict, summarize(track, verdict, unit, stance, threshold), stance)
+    if run is None:
+        verdict = squeak_verdict(track)
+        return SqueakAnalysis(track, verdict, summarize(track, verdict, unit), None)
+    excitation = stability_of_run(run, track.time_s)
+    verdict = squeak_verdict(track, excitation.self_excited)
+    stance, threshold = stance_frames(track.time_s, run)
+    summary = summarize(track, verdict, unit, stance, threshold, excitation.mechanism)
+    return SqueakAnalysis(track, verdict, summary, stance, excitation)
 
 
 def analyze_run_squeak(run, vibration=None) -> SqueakAnalysis:

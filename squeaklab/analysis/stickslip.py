@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .intervals import runs
+from ..base.intervals import runs
 
 STICK, SLIP, STICK_SLIP = "stick", "slip", "stick-slip"
 LABELS = (STICK, STICK_SLIP, SLIP)

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .pitch import F0Track
-from .intervals import runs
+from ..base.intervals import runs
 
 MIN_DURATION_S = 0.03       # total sounding time
 MIN_RUN_FRAMES = 3          # a sounding stretch is at least this many consecutive frames
@@ -23,17 +23,26 @@ MIN_LEVEL_BY_UNIT = {"m/s²": 1.0, "FS": 1e-3}
 
 @dataclass
 class Verdict:
+    """Per frame of the track: ``sounding`` (a tone in a stretch of >= MIN_RUN_FRAMES voiced
+    frames), ``self_excited`` (friction feeds the vibration there: the linear map of the
+    frame's load and angular velocity grows; all True for a recording, whose tone is taken
+    as the squeak that was heard) and ``squeak`` (both). ``squeaks``: the squeak frames add
+    up to ``min_duration_s``."""
     squeaks: bool
-    sounding: np.ndarray                       # per frame of the track
+    sounding: np.ndarray
     sounding_s: float
-    intervals_s: list[tuple[float, float]] = field(default_factory=list)
+    intervals_s: list[tuple[float, float]] = field(default_factory=list)   # of the sounding frames
     thresholds: dict = field(default_factory=dict)
+    self_excited: np.ndarray | None = None
+    squeak: np.ndarray | None = None
+    squeak_s: float = 0.0
 
 
-def squeak_verdict(track: F0Track, *, min_duration_s: float = MIN_DURATION_S,
-                   min_run_frames: int = MIN_RUN_FRAMES) -> Verdict:
-    """Sounding frames are voiced frames in stretches of >= ``min_run_frames``; the signal
-    squeaks when they add up to >= ``min_duration_s``."""
+def squeak_verdict(track: F0Track, self_excited: np.ndarray | None = None, *,
+                   min_duration_s: float = MIN_DURATION_S, min_run_frames: int = MIN_RUN_FRAMES) -> Verdict:
+    """Sounding frames are voiced frames in stretches of >= ``min_run_frames``; squeak frames
+    are the sounding ones that are ``self_excited`` (every frame when it is None); the
+    signal squeaks when they add up to >= ``min_duration_s``."""
     sounding = np.zeros_like(track.voiced)
     intervals = []
     hop_s = track.hop_s
@@ -41,6 +50,9 @@ def squeak_verdict(track: F0Track, *, min_duration_s: float = MIN_DURATION_S,
         if on and e - s >= min_run_frames:
             sounding[s:e] = True
             intervals.append((float(track.time_s[s] - hop_s / 2), float(track.time_s[e - 1] + hop_s / 2)))
-    sounding_s = float(sounding.sum() * hop_s)
+    excited = np.ones_like(sounding) if self_excited is None else np.asarray(self_excited, dtype=bool)
+    squeak = sounding & excited
+    sounding_s, squeak_s = float(sounding.sum() * hop_s), float(squeak.sum() * hop_s)
     thresholds = {**track.rule, "min_run_frames": min_run_frames, "min_duration_s": min_duration_s}
-    return Verdict(sounding_s >= min_duration_s, sounding, sounding_s, intervals, thresholds)
+    return Verdict(squeak_s >= min_duration_s, sounding, sounding_s, intervals, thresholds, excited, squeak,
+                   squeak_s)

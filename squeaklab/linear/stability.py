@@ -32,6 +32,8 @@ from ..inputs.gait import Gait, gait_from_config
 from ..inputs.parameters import derive, dynamic_to_static_ratio, model_vector
 
 DEFAULT_POINTS = 500
+# a mode that grows by e within 100 ms or faster is self-excited (see StabilityMap.self_excited)
+SELF_EXCITED_GROWTH_1_S = 10.0
 # a growth rate below this fraction of the mode's own rate is numerical noise: the
 # frictionless pendulum comes out of the eigen-solver with |Re| ~ 1e-12 of |lambda|
 GROWTH_NOISE = 1e-6
@@ -70,6 +72,25 @@ class StabilityMap:
     friction_coefficient: np.ndarray
     pendulum_frequency_Hz: np.ndarray
     settings: dict = field(default_factory=dict)
+    slope_free_growth_rate_1_s: np.ndarray | None = None   # the growth with mu'(v) set to 0
+
+    @property
+    def self_excited(self) -> np.ndarray:
+        """Instants where a disturbance grows by at least e within 1 / SELF_EXCITED_GROWTH_1_S
+        (100 ms, less than a gait phase): friction feeds the vibration faster than anything
+        takes it out. What the squeak verdict calls self-excited."""
+        return np.nan_to_num(self.growth_rate_1_s, nan=-np.inf) >= SELF_EXCITED_GROWTH_1_S
+
+    @property
+    def mechanism(self) -> np.ndarray:
+        """Per self-excited instant: 'mode coupling' when it stays self-excited with the
+        friction slope removed from the Jacobian (the follower friction force couples two
+        modes), 'negative slope' when it does not (the falling friction law is negative
+        damping); '' elsewhere, or where it was not computed."""
+        if self.slope_free_growth_rate_1_s is None:
+            return np.full(self.time_s.size, "", dtype=object)
+        coupled = np.nan_to_num(self.slope_free_growth_rate_1_s, nan=-np.inf) >= SELF_EXCITED_GROWTH_1_S
+        return np.where(self.self_excited, np.where(coupled, "mode coupling", "negative slope"), "")
 
     @property
     def unstable(self) -> np.ndarray:
@@ -89,7 +110,7 @@ class StabilityMap:
         return self.unstable & ahead
 
     def summary(self) -> dict:
-        from ..analysis.intervals import intervals_where     # lazily: the analysis package loads numba kernels
+        from ..base.intervals import intervals_where
 
         unstable = self.unstable
         i = _argmax(self.growth_rate_1_s)
@@ -154,9 +175,10 @@ def _modes(jacobians: np.ndarray, normals: np.ndarray):
 
 def stability(config: Mapping | str | None = None, times=None, *, overrides=None,
               gait: Gait | None = None, points: int = DEFAULT_POINTS,
-              impact_velocity_m_s: float | None = None) -> StabilityMap:
+              impact_velocity_m_s: float | None = None, mechanism: bool = True) -> StabilityMap:
     """The linear stability map of steady sliding at ``times`` (default: ``points`` instants
-    evenly over one gait cycle).
+    evenly over one gait cycle); ``mechanism`` also classifies each unstable instant (see
+    ``StabilityMap.mechanism``; the friction searches leave it out).
 
     Examples
     --------
@@ -178,14 +200,54 @@ def stability(config: Mapping | str | None = None, times=None, *, overrides=None
     if impact_velocity_m_s is not None:
         impact = argument("impact_velocity_m_s", impact_velocity_m_s, low=0.0, high=10.0, unit="m/s",
                           open_low=True)
-    d = derive(cfg)
-    model = model_vector(cfg, d)
     table, knots_per_s = gait.forcing_table()
     forcing = np.empty((t.size, L.N_FORCING))
     core.eval_forcing_many(t, table, knots_per_s, forcing)
     load = np.ascontiguousarray(forcing[:, L.FORCING_LOAD:L.FORCING_LOAD + 3])
     omega = np.ascontiguousarray(forcing[:, L.FORCING_OMEGA:L.FORCING_OMEGA + 3])
+    settings = {"friction": cfg.friction.as_dict(), "support_damping_N_s_m": cfg.support.damping_N_s_m,
+                "impact_velocity_m_s": impact, "head_radius_m": cfg.implant.head_radius_m,
+                "radial_clearance_m": cfg.implant.radial_clearance_m, "gait": gait.name,
+                "period_s": gait.period_s, "frozen": "load and angular velocity at each instant"}
+    return linear_map(cfg, t, load, omega, np.full(t.size, impact), settings, mechanism=mechanism)
 
+
+def stability_of_run(run, times) -> StabilityMap:
+    """The linear stability of steady sliding at ``times`` of a simulated run, under the load,
+    the angular velocity and the delta-dot(-) the run had there (so it holds for any gait the
+    run was made with, a ``Gait.steady`` included). The squeak verdict asks it, frame by
+    frame, whether friction feeds the vibration."""
+    t = np.asarray(times, dtype=float)
+
+    def at(values):
+        values = np.asarray(values)
+        if values.ndim == 1:
+            return np.interp(t, run.time_s, values)
+        return np.ascontiguousarray(np.column_stack([np.interp(t, run.time_s, v) for v in values.T]))
+
+    settings = {"source": "the run's own load, angular velocity and delta-dot(-) at each instant",
+                "friction": run.config.friction.as_dict(),
+                "support_damping_N_s_m": run.config.support.damping_N_s_m}
+    return linear_map(run.config, t, at(run.load_N), at(run.angular_velocity_rad_s),
+                      at(run.impact_velocity_m_s), settings)
+
+
+def _without_slope(model: np.ndarray, mu: float) -> np.ndarray:
+    """The model with its friction law flattened at ``mu`` (Coulomb): the same friction force
+    at the equilibrium, no slope."""
+    flat = model.copy()
+    flat[L.FRICTION_LAW] = L.FRICTION_COULOMB
+    flat[L.MU_DYNAMIC] = mu
+    return flat
+
+
+def linear_map(cfg, t, load, omega, impact, settings: dict, *, mechanism: bool = True) -> StabilityMap:
+    """The map at instants ``t`` under frozen ``load`` (N, 3), ``omega`` (N, 3) and delta-dot(-)
+    ``impact`` (N,); with ``mechanism``, also the growth with the friction slope removed."""
+    from .. import core
+
+    d = derive(cfg)
+    model = model_vector(cfg, d)
     equilibria = np.zeros((t.size, 6))
     jacobians = np.zeros((t.size, 6, 6))
     in_contact = np.zeros(t.size, dtype=bool)
@@ -196,7 +258,7 @@ def stability(config: Mapping | str | None = None, times=None, *, overrides=None
             sticking[i] = used != NO_LOAD
             equilibria[i] = 0.0
             continue
-        core.jacobian(equilibria[i], load[i], omega[i], impact, model, jacobians[i])
+        core.jacobian(equilibria[i], load[i], omega[i], float(impact[i]), model, jacobians[i])
         in_contact[i] = True
 
     r = np.linalg.norm(equilibria[:, :3], axis=1)
@@ -208,19 +270,21 @@ def stability(config: Mapping | str | None = None, times=None, *, overrides=None
     delta = np.maximum(r - cfg.implant.radial_clearance_m, 0.0)
     normal_force = d.contact_stiffness_N_m1_5 * delta ** 1.5
     mu = np.array([core.friction_coefficient(float(s), model) for s in sliding])
+    slope_free = np.full(t.size, np.nan)
+    if mechanism:
+        flat = np.zeros((t.size, 6, 6))
+        for i in np.flatnonzero(in_contact):
+            core.jacobian(equilibria[i], load[i], omega[i], float(impact[i]), _without_slope(model, mu[i]),
+                          flat[i])
+        slope_free = np.where(in_contact, np.linalg.eigvals(flat).real.max(axis=1), np.nan)
     net_load = np.linalg.norm(load - np.array([0.0, 0.0, d.head_mass_kg * cfg.gait.gravity_m_s2]),
                               axis=1)
     pendulum = np.sqrt(np.divide(net_load, d.head_mass_kg * r, out=np.zeros(t.size),
                                  where=r > 0)) / (2 * math.pi)
     motion = np.where(sticking, "no sliding", np.where(~in_contact | ~np.isfinite(normal_share), "",
                       np.where(normal_share > 0.5, "normal", "tangential")))
-    settings = {"friction": cfg.friction.as_dict(), "support_damping_N_s_m": cfg.support.damping_N_s_m,
-                "impact_velocity_m_s": impact, "head_radius_m": cfg.implant.head_radius_m,
-                "radial_clearance_m": cfg.implant.radial_clearance_m, "gait": gait.name,
-                "period_s": gait.period_s, "frozen": "load and angular velocity at each instant"}
     return StabilityMap(t, growth, oscillatory_growth, frequency, damping, motion, normal_force,
-                        sliding, mu, pendulum, settings)
-
+                        sliding, mu, pendulum, settings, slope_free)
 
 
 @dataclass
@@ -293,7 +357,7 @@ def critical_friction(config: Mapping | str | None = None, *, overrides=None,
     low, high = search
 
     def unstable_map(static: float) -> StabilityMap | None:
-        m = stability(scaled_friction(cfg, static, ratio), gait=gait, points=points)
+        m = stability(scaled_friction(cfg, static, ratio), gait=gait, points=points, mechanism=False)
         return m if m.unstable.any() else None
 
     if unstable_map(low) is not None:
@@ -350,7 +414,7 @@ def calibrate_damping(target_static_friction: float = 0.30, config: Mapping | st
 
     def stable_with(damping: float) -> bool:
         trial = at_target.with_values({"support.damping_N_s_m": damping})
-        return not stability(trial, gait=gait, points=points).unstable.any()
+        return not stability(trial, gait=gait, points=points, mechanism=False).unstable.any()
 
     low, high = DAMPING_SEARCH_N_S_M
     if stable_with(low) or not stable_with(high):

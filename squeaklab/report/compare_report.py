@@ -23,6 +23,10 @@ def sentences(table: dict) -> list[str]:
         if not row["frames"]:
             out.append(f"{row['label']}: does not squeak (no sounding frames); nothing to compare.")
             continue
+        if not row["squeaks"]:
+            out.append(f"{row['label']}: does not squeak: its tone (dominant f0 "
+                       f"{si(row['phases'].get('f0_dominant_Hz'), 'Hz')}) is ringing, not fed by friction.")
+            continue
         invivo = row["literature"]["walter-in-vivo"]["verdict"]
         sim = row["literature"]["odwyer-iso14242-1"]["verdict"]
         phases = row["phases"]

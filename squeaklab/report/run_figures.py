@@ -456,7 +456,7 @@ def moments_stress(a):
 
 
 def spans(t, mask):
-    from ..analysis.intervals import runs
+    from ..base.intervals import runs
 
     step = t[1] - t[0] if t.size > 1 else 0.0
     return [(t[s], t[e - 1] + step) for s, e, on in runs(mask) if on]

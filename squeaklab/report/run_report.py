@@ -39,20 +39,24 @@ def resolve_at(at_s: list[float] | None, t_first: float, t_last: float) -> list[
 def squeak_section(summary, voiced_fraction: float, level_rule: str) -> Section:
     s = summary
     intervals = ", ".join(si_range(a, b, "s") for a, b in s.intervals_s[:8]) + (" …" if len(s.intervals_s) > 8 else "")
-    head = (f"**Squeaks: {yes_no(s.squeaks)}.** Voiced over {percent(voiced_fraction)} of the analysed "
-            f"time; sounding {si(s.whole.sounding_s, 's')} in {count(len(s.intervals_s), 'interval')}"
-            + (f" ({intervals})." if s.intervals_s else "."))
-    if s.squeaks:
+    w = s.whole
+    what = {"squeak": f"a self-excited squeak ({w.mechanism or 'recorded'})",
+            "ringing": "a tone that friction does not feed (ringing)", "silent": "no sustained tone"}[w.kind]
+    head = (f"**Squeaks: {yes_no(s.squeaks)}** — {what}. Voiced over {percent(voiced_fraction)} of the analysed "
+            f"time; sounding {si(w.sounding_s, 's')} in {count(len(s.intervals_s), 'interval')}"
+            + (f" ({intervals})" if s.intervals_s else "") + f", of it self-excited {si(w.squeak_s, 's')}.")
+    if w.sounding_s > 0:
         parts = [f"Dominant f0 **{si(s.whole.f0_dominant_Hz, 'Hz')}**"]
         for phase in (s.stance, s.swing):
             if phase is not None:
-                parts.append(f"{phase.phase} median {si(phase.f0_median_Hz, 'Hz')}" if phase.sounds
+                parts.append(f"{phase.phase} ({phase.kind}) median {si(phase.f0_median_Hz, 'Hz')}" if phase.sounds
                              else f"silent in {phase.phase}")
         head += " " + "; ".join(parts) + "."
     rows = []
     for phase in s.phases():
-        rows.append([{"whole": "whole cycle"}.get(phase.phase, phase.phase), si(phase.analysed_s, "s"),
-                     si(phase.sounding_s, "s"), si(phase.f0_median_Hz, "Hz"),
+        rows.append([{"whole": "whole cycle"}.get(phase.phase, phase.phase),
+                     phase.kind + (f" ({phase.mechanism})" if phase.mechanism else ""), si(phase.analysed_s, "s"),
+                     si(phase.sounding_s, "s"), si(phase.squeak_s, "s"), si(phase.f0_median_Hz, "Hz"),
                      si_range(phase.f0_p5_Hz, phase.f0_p95_Hz, "Hz"), si(phase.f0_dominant_Hz, "Hz"),
                      si(phase.level_rms, s.unit)])
     rule = s.rule
@@ -61,14 +65,15 @@ def squeak_section(summary, voiced_fraction: float, level_rule: str) -> Section:
         f"local floor (median power within ±{si(rule['local_floor_half_width_Hz'], 'Hz')}, harmonic windows "
         f"excluded) and {level_rule}; frames of {si(rule['frame_s'], 's')} (and a quarter of that for "
         f"fast glides) every {si(rule['hop_s'], 's')}, f0 searched in {si_range(*rule['search_Hz'], 'Hz')}.",
-        f"Sounding: voiced frames in runs of ≥ {rule['min_run_frames']}; it squeaks when they add up to "
-        f"≥ {si(rule['min_duration_s'], 's')}.",
+        f"Sounding: voiced frames in runs of ≥ {rule['min_run_frames']}. Self-excited: {rule['self_excited']}. "
+        f"It squeaks when sounding, self-excited frames add up to ≥ {si(rule['min_duration_s'], 's')}; a tone "
+        "that is not self-excited is ringing (a neutral or decaying mode rung by the gait or the start).",
         "Dominant f0: the median of f0 weighted by each frame's energy (half the squeak energy lies below it).",
     ]
     if "stance" in rule:
         bullets.append(f"Stance: {rule['stance']}; swing otherwise.")
     return Section("Squeak", [Paragraph(head),
-                              Table(["phase", "analysed", "sounding", "median f0", "5–95 % f0",
+                              Table(["phase", "kind", "analysed", "sounding", "self-excited", "median f0", "5–95 % f0",
                                      "dominant f0", "RMS level"], rows),
                               Bullets(bullets)])
 
@@ -336,9 +341,13 @@ def summary_line(summary: dict) -> str:
     """One line for the terminal: the verdict and the pitch per phase."""
     squeak = summary["squeak"]
     phases = squeak["phases"]
-    if not squeak["squeaks"]:
-        return "squeaks no"
-    parts = [f"squeaks yes, dominant f0 {si(phases['whole']['f0_dominant_Hz'], 'Hz')}"]
+    whole = phases["whole"]
+    if whole["kind"] == "silent":
+        return "squeaks no (silent)"
+    if whole["kind"] == "ringing":
+        return f"squeaks no (ringing: a tone friction does not feed, dominant f0 {si(whole['f0_dominant_Hz'], 'Hz')})"
+    mechanism = f" ({whole['mechanism']})" if whole["mechanism"] else ""
+    parts = [f"squeaks yes{mechanism}, dominant f0 {si(whole['f0_dominant_Hz'], 'Hz')}"]
     parts += [f"{p} median {si(phases[p]['f0_median_Hz'], 'Hz')}" for p in ("stance", "swing")
               if p in phases and phases[p]["sounding_s"] > 0]
     return "; ".join(parts)

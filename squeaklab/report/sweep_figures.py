@@ -17,6 +17,7 @@ from ..analysis.fits import HEAD_RADIUS, as_float, group_rows
 from .style import figure, subplots
 
 PHASE_COLOURS = {"stance": "tab:red", "swing": "tab:blue", "dominant": "k"}
+KIND_STATE = {"silent": 0.0, "ringing": 1.0, "squeak": 2.0}     # the squeak map's colours
 
 
 # Result columns carry their unit in the name; config keys carry it in their Field.
@@ -127,14 +128,14 @@ def squeak_map(rows: list[dict], keys: list[str]):
     f0 = np.full((len(ys), len(xs)), np.nan)
     for r in rows:
         i, j = ys.index(as_float(r[ky])), xs.index(as_float(r[kx]))
-        state[i, j] = -1 if r.get("error") else float(str(r.get("squeaks")) == "True")
+        state[i, j] = -1 if r.get("error") else KIND_STATE.get(r.get("kind"), float(str(r.get("squeaks")) == "True") * 2)
         f0[i, j] = as_float(r.get("f0_dominant_Hz"))
     fig, ax = subplots(figsize=(8, 6))
     from matplotlib.colors import ListedColormap
 
     # The verdict is the colour; the pitch is the contours and, legibly, each cell's number.
     ax.pcolormesh(np.arange(len(xs) + 1), np.arange(len(ys) + 1), state,
-                  cmap=ListedColormap(["0.6", "#d5ecd5", "#f0b8b8"]), vmin=-1.5, vmax=1.5)
+                  cmap=ListedColormap(["0.6", "#d5ecd5", "#f6dca0", "#f0b8b8"]), vmin=-1.5, vmax=2.5)
     step_kHz = None
     if len(xs) >= 2 and len(ys) >= 2 and np.isfinite(f0).sum() >= 4:
         from matplotlib.ticker import MaxNLocator
@@ -146,8 +147,9 @@ def squeak_map(rows: list[dict], keys: list[str]):
                    linewidths=0.8, alpha=0.6)
     for i in range(len(ys)):
         for j in range(len(xs)):
+            pitch = f"{f0[i, j] / 1e3:.2f} kHz" if np.isfinite(f0[i, j]) else ""
             text = ("error" if state[i, j] == -1 else "silent" if state[i, j] == 0
-                    else f"{f0[i, j] / 1e3:.2f} kHz" if np.isfinite(f0[i, j]) else "squeaks")
+                    else f"rings {pitch}".strip() if state[i, j] == 1 else pitch or "squeaks")
             ax.text(j + 0.5, i + 0.5, text, ha="center", va="center", fontsize=8,
                     bbox={"boxstyle": "round,pad=0.2", "fc": "w", "ec": "none", "alpha": 0.8})
     (fx, label_x), (fy, label_y) = axis_scale(kx), axis_scale(ky)
@@ -155,8 +157,8 @@ def squeak_map(rows: list[dict], keys: list[str]):
     ax.set_yticks(np.arange(len(ys)) + 0.5, [f"{fy * v:.4g}" for v in ys])
     ax.set_xlabel(label_x)
     ax.set_ylabel(label_y)
-    title = ("Does it squeak? red: squeaks, green: silent, grey: the case failed\n"
-             "dominant squeak f0 written per cell"
+    title = ("Does it squeak? red: self-excited squeak, amber: ringing (a tone friction does not feed),\n"
+             "green: silent, grey: the case failed; dominant f0 written per cell"
              + (f"; contours every {step_kHz:g} kHz" if step_kHz else ""))
     if held:
         title += "\nheld: " + ", ".join(f"{k} = {v}" for k, v in held.items())
