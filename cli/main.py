@@ -31,7 +31,7 @@ FLAGS = {"path": "--out", "overwrite=True": "--overwrite", "source": "--config",
          "target_friction": "--calibrate-damping", "params": "--param", "spec": "--spec",
          "yes=True": "--yes", "executor": "--executor", "workers": "--workers", "scheduler": "--scheduler",
          "out": "--out", "critical_friction": "--critical-friction", "friction_range": "--friction-range",
-         "tolerance": "--tolerance", "run_paths": "RUN.npz", "recording_paths": "--recording FILE"}
+         "tolerance": "--tolerance", "critical_method": "--critical-friction-method", "run_paths": "RUN.npz", "recording_paths": "--recording FILE"}
 SIGNAL_EXIT = {signal.SIGINT: 130, signal.SIGTERM: 143}
 
 # option declarations shared by several commands
@@ -279,6 +279,9 @@ def sweep_command(
                                   help="Per design, find the static friction at which squeaking starts."),
     friction_range: str = typer.Option("0.02:0.6", "--friction-range", metavar="LOW:HIGH",
                                        help="Static friction searched by --critical-friction."),
+    critical_method: str = typer.Option("linear", "--critical-friction-method", metavar="linear|time",
+                                        help="linear: the stability map's onset of self-excitation per design; "
+                                             "time: bisection on full simulations (the linear onset beside it)."),
     tolerance: float = typer.Option(0.01, "--tolerance", metavar="FRICTION",
                                     help="Bisection tolerance of --critical-friction."),
     executor: str = typer.Option("process", "--executor", metavar="serial|process|dask",
@@ -296,20 +299,33 @@ def sweep_command(
     from squeaklab.sweep import CriticalSearch, build_spec, run_sweep
 
     sweep_spec = build_spec(config, set_, param, spec, yes=yes)
-    search = CriticalSearch.parse(friction_range, tolerance) if critical else None
+    search = CriticalSearch.parse(friction_range, tolerance, critical_method) if critical else None
     outcome = run_sweep(sweep_spec, out, executor=executor, workers=workers, scheduler=scheduler,
                         keep_runs=keep_runs, critical=search, progress=_progress("sweep", quiet, "cases"))
     if not quiet:
-        failed = sum(1 for r in outcome.rows if r.get("error"))
-        _say(f"{len(outcome.cases)} cases: {outcome.computed} computed, {outcome.reused} already done"
-             + (f", {failed} failed (see the error column)" if failed else "")
-             + f"; {outcome.run_info['executor']} with {outcome.run_info['workers']} worker(s)")
+        if outcome.cases:
+            failed = sum(1 for r in (outcome.probes or outcome.rows) if r.get("error"))
+            _say(f"{len(outcome.cases)} cases: {outcome.computed} computed, {outcome.reused} already done"
+                 + (f", {failed} failed (see the error column)" if failed else "")
+                 + f"; {outcome.run_info['executor']} with {outcome.run_info['workers']} worker(s)")
         for row in outcome.critical:
-            design = ", ".join(f"{k} = {row[k]}" for k in sweep_spec.keys)
-            _say(f"  {design}: critical static friction "
-                 + (f"{row['critical_friction']:.3g}" if row["critical_friction"] is not None else row["status"]))
+            _say(f"  {_critical_line(row, sweep_spec.keys)}")
         _say(f"wrote {outcome.folder}/ (summary.csv, sweep.json, cases/, figures/"
-             + (", critical_friction.csv" if outcome.critical else "") + ")")
+             + (", critical_probes.csv" if outcome.probes else "") + ")")
+
+
+def _critical_line(row: dict, keys: list[str]) -> str:
+    design = ", ".join(f"{k} = {row[k]}" for k in keys) or "base design"
+    def onset(value, status):
+        return f"{value:.3g}" if value is not None else status
+    text = f"{design}: critical static friction {onset(row['critical_friction'], row['status'])} ({row['method']})"
+    if row["method"] == "time":
+        text += f"; linear {onset(row['linear_critical_friction'], row['linear_status'])}"
+    if row.get("onset_time_s") is not None:
+        frequency = row.get("onset_frequency_Hz")
+        text += f"; first self-excited at t = {row['onset_time_s']:.3f} s" + (
+            f", {frequency:.0f} Hz" if frequency is not None else " (non-oscillatory)")
+    return text
 
 
 @app.command("sweep-plot")

@@ -9,6 +9,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+import squeaklab
 import pytest
 
 from squeaklab.base.errors import SqueaklabError
@@ -126,26 +128,49 @@ def test_keep_runs_saves_each_case(tmp_path):
 
 def test_time_domain_critical_friction_by_bisection(tmp_path):
     """With support damping the onset lies inside the range; without it the seed model
-    squeaks at the lowest friction searched (as the linear map says)."""
+    squeaks at the lowest friction searched (as the linear map says). summary.csv has one row
+    per design, the trials are in critical_probes.csv, and the linear onset stands beside."""
     out = tmp_path / "critical"
     # 300 N s/m puts the linear onset at 0.105; in the time domain the onset sits higher, since
     # on this fast cycle the unstable stretches are short and a squeak must last 30 ms
     spec = build_spec(overrides=QUICK, params=["support.damping_N_s_m=0,300"])
     outcome = run_sweep(spec, out, executor="process", workers=2,
-                        critical=CriticalSearch(0.05, 0.6, 0.02))
+                        critical=CriticalSearch(0.05, 0.6, 0.02, method="time"))
     rows = {row["support.damping_N_s_m"]: row for row in outcome.critical}
     assert rows[0]["status"] == "squeaks at the lowest friction searched" and rows[0]["critical_friction"] is None
     damped = rows[300]
     assert damped["status"] == "found" and 0.05 < damped["critical_friction"] <= 0.6
     assert damped["bracket_high"] - damped["bracket_low"] <= 0.02
+    assert damped["linear_critical_friction"] == pytest.approx(0.105, abs=0.02)
+    assert damped["linear_critical_friction"] <= damped["critical_friction"] + 0.02
     import pandas
 
-    frame = pandas.read_csv(out / "critical_friction.csv")
-    assert list(frame["status"]) == [rows[0]["status"], "found"]
-    trials = table(out)
+    frame = pandas.read_csv(out / "summary.csv")
+    assert list(frame["status"]) == [rows[0]["status"], "found"] and list(frame["method"]) == ["time"] * 2
+    trials = pandas.read_csv(out / "critical_probes.csv")
+    assert len(trials) == sum(r["evaluations"] for r in outcome.critical)
     below = trials[(trials["support.damping_N_s_m"] == 300) & (trials["friction.static"] < damped["bracket_low"] + 1e-9)]
     above = trials[(trials["support.damping_N_s_m"] == 300) & (trials["friction.static"] >= damped["critical_friction"])]
     assert not below["squeaks"].any() and above["squeaks"].all()
+
+
+def test_linear_critical_friction_sweep_is_one_row_per_design_from_the_map(tmp_path):
+    """The default method: no simulation, the map's onset per design, equal to
+    ``critical_friction`` of that design."""
+    import pandas
+
+    out = tmp_path / "linear"
+    outcome = run_sweep(build_spec(overrides=QUICK, params=["support.damping_N_s_m=300,1000"]), out,
+                        executor="serial", critical=CriticalSearch(0.05, 0.6, 0.01))
+    assert outcome.cases == [] and outcome.computed == 0 and not (out / "critical_probes.csv").exists()
+    frame = pandas.read_csv(out / "summary.csv")
+    assert list(frame["support.damping_N_s_m"]) == [300, 1000] and set(frame["method"]) == {"linear"}
+    for damping, value in zip(frame["support.damping_N_s_m"], frame["critical_friction"]):
+        direct = squeaklab.critical_friction(overrides=[*QUICK, f"support.damping_N_s_m={damping}"],
+                                             search=(0.05, 0.6), tolerance=0.01)
+        assert value == pytest.approx(direct.value, abs=1e-12)
+    assert frame["critical_friction"].is_monotonic_increasing        # more damping, later onset
+    assert (out / "figures" / "critical_friction.png").is_file()
 
 
 def test_power_law_fit_recovers_an_exponent_and_its_interval():

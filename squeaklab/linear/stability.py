@@ -290,7 +290,8 @@ def linear_map(cfg, t, load, omega, impact, settings: dict, *, mechanism: bool =
 @dataclass
 class CriticalFriction:
     """The smallest ``friction.static`` (with ``friction.dynamic`` at ``dynamic_ratio`` of it)
-    at which some instant of the gait is linearly unstable, to ``tolerance``.
+    at which some instant of the gait is self-excited (a mode grows at >= SELF_EXCITED_GROWTH_1_S,
+    the squeak verdict's rule), to ``tolerance``.
 
     ``value`` is None when the search range does not bracket it: ``status`` then says
     'unstable at the lowest friction searched' or 'stable up to the highest friction
@@ -342,7 +343,7 @@ def critical_friction(config: Mapping | str | None = None, *, overrides=None,
     Examples
     --------
     >>> import squeaklab
-    >>> squeaklab.critical_friction(overrides={"gait.period_s": 0.1}, points=20).status
+    >>> squeaklab.critical_friction(points=50).status        # the seed model: no onset
     'unstable at the lowest friction searched'
     """
     cfg = resolve_config(config, overrides)
@@ -358,7 +359,7 @@ def critical_friction(config: Mapping | str | None = None, *, overrides=None,
 
     def unstable_map(static: float) -> StabilityMap | None:
         m = stability(scaled_friction(cfg, static, ratio), gait=gait, points=points, mechanism=False)
-        return m if m.unstable.any() else None
+        return m if m.self_excited.any() else None
 
     if unstable_map(low) is not None:
         return CriticalFriction(None, "unstable at the lowest friction searched", ratio, search, tolerance)
@@ -373,7 +374,7 @@ def critical_friction(config: Mapping | str | None = None, *, overrides=None,
             low = mid
         else:
             high, found = mid, m
-    i = int(np.nanargmax(np.where(found.unstable, found.growth_rate_1_s, -np.inf)))
+    i = int(np.nanargmax(np.where(found.self_excited, found.growth_rate_1_s, -np.inf)))
     frequency = None if found.divergent[i] else float(found.frequency_Hz[i])
     return CriticalFriction(high, "found", ratio, search, tolerance, float(found.time_s[i]), frequency)
 
@@ -414,7 +415,7 @@ def calibrate_damping(target_static_friction: float = 0.30, config: Mapping | st
 
     def stable_with(damping: float) -> bool:
         trial = at_target.with_values({"support.damping_N_s_m": damping})
-        return not stability(trial, gait=gait, points=points, mechanism=False).unstable.any()
+        return not stability(trial, gait=gait, points=points, mechanism=False).self_excited.any()
 
     low, high = DAMPING_SEARCH_N_S_M
     if stable_with(low) or not stable_with(high):

@@ -168,16 +168,23 @@ def squeak_map(rows: list[dict], keys: list[str]):
 
 
 def critical_friction_figure(critical_rows: list[dict], keys: list[str]):
+    """The onset friction per design: the time-domain bisection (squeaks at the dot, silent at
+    the foot of its bar) where it was run, and the linear onset of self-excitation."""
     fig, ax = subplots(figsize=(8, 5))
     key = keys[0]
     factor, label = axis_scale(key)
     x = factor * np.array([as_float(r.get(key)) for r in critical_rows])
-    y = np.array([as_float(r.get("critical_friction")) for r in critical_rows])
-    low = np.array([as_float(r.get("bracket_low")) for r in critical_rows])
     order = np.argsort(x)
-    below = np.clip(y - low, 0, None)[order]
-    ax.errorbar(x[order], y[order], yerr=[below, np.zeros_like(below)], fmt="o-", color="k", capsize=3,
-                label="time-domain onset: squeaks at the dot, silent at the foot of its bar")
+    linear = np.array([as_float(r.get("linear_critical_friction")) for r in critical_rows])
+    ax.plot(x[order], linear[order], "s--", color="tab:blue", ms=6,
+            label="linear map: onset of self-excitation")
+    timed = [r for r in critical_rows if r.get("method") == "time"]
+    if timed:
+        y = np.array([as_float(r.get("critical_friction")) for r in critical_rows])
+        low = np.array([as_float(r.get("bracket_low")) for r in critical_rows])
+        below = np.clip(y - low, 0, None)[order]
+        ax.errorbar(x[order], y[order], yerr=[below, np.zeros_like(below)], fmt="o-", color="k", capsize=3,
+                    label="time domain: squeaks at the dot,\nsilent at the foot of its bar")
     for r, xv in zip(critical_rows, x):
         if r.get("critical_friction") is None:
             ax.annotate(str(r.get("status")), (xv, 0), textcoords="offset points", xytext=(0, 8),
@@ -187,8 +194,8 @@ def critical_friction_figure(critical_rows: list[dict], keys: list[str]):
     ax.set_ylabel("critical static friction μ_s")
     ax.set_ylim(bottom=0)
     ax.set_title("Static friction at which squeaking starts, per design")
-    ax.legend(loc="lower right")
-    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.11, top=0.92)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+    fig.subplots_adjust(left=0.1, right=0.62, bottom=0.11, top=0.92)
     return fig
 
 

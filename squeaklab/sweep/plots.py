@@ -26,6 +26,10 @@ def write_figures(folder: Path, spec, rows: list[dict], critical_rows: list[dict
     keys = spec.keys
     figures = Path(folder) / "figures"
     figures.mkdir(exist_ok=True)
+    if critical_rows and keys:         # a critical-friction sweep: its rows are designs, not cases
+        written.append(write_png(lambda: F.critical_friction_figure(critical_rows, keys),
+                                 figures / "critical_friction.png"))
+        return written
     if HEAD_RADIUS in keys and rows:
         fits = head_size_fits(rows, keys)
         written.append(write_png(lambda: F.head_size_law(rows, keys, fits), figures / "head_size_law.png"))
@@ -33,9 +37,6 @@ def write_figures(folder: Path, spec, rows: list[dict], critical_rows: list[dict
     if len(spec.axes) >= 2 and rows:
         written.append(write_png(lambda: F.squeak_map(rows, [a.keys[0] for a in spec.axes]),
                                  figures / "squeak_map.png"))
-    if critical_rows and keys:
-        written.append(write_png(lambda: F.critical_friction_figure(critical_rows, keys),
-                                 figures / "critical_friction.png"))
     return written
 
 

@@ -6,11 +6,15 @@ submitted. Cases are submitted longest first (estimated from the simulated time,
 sample rate and the static friction, which sets how stiff the stick phases are) so that the
 last minutes are not spent waiting on one long case.
 
-``critical_friction``: per design (each combination of the swept keys), the static friction
-at which the design starts to squeak, by bisection on ``friction.static`` with
-``friction.dynamic`` at the base config's ratio to it. It assumes a design that squeaks at
-some friction squeaks at every higher one; each trial is an ordinary case (cached in
-``cases/``), evaluated round by round for all designs at once.
+``critical``: per design (each combination of the swept keys), the static friction at which
+the design starts to squeak, by bisection on ``friction.static`` with ``friction.dynamic`` at
+the base config's ratio to it; ``summary.csv`` then has one row per design. By the
+``linear`` method (the default) the bisection runs on the stability map (the onset of
+self-excitation, with the instant of the gait and the frequency where it starts; a fraction
+of a second per design). By the ``time`` method each trial is a full simulation judged by the
+squeak verdict (an ordinary case, cached in ``cases/``, evaluated round by round for all
+designs at once, listed in ``critical_probes.csv``), and the linear onset is given beside it.
+Both assume a design that squeaks at some friction squeaks at every higher one.
 """
 from __future__ import annotations
 
@@ -28,6 +32,11 @@ from .worker import run_case
 
 DEFAULT_FRICTION_SEARCH = (0.02, 0.6)
 DEFAULT_FRICTION_TOLERANCE = 0.01
+METHODS = ("linear", "time")
+# summary.csv of a critical-friction sweep: one row per design, after the swept keys
+CRITICAL_COLUMNS = ("method", "critical_friction", "status", "bracket_low", "bracket_high", "tolerance",
+                    "dynamic_ratio", "evaluations", "onset_time_s", "onset_frequency_Hz",
+                    "f0_dominant_at_onset_Hz", "linear_critical_friction", "linear_status")
 
 
 @dataclass
@@ -35,8 +44,11 @@ class CriticalSearch:
     low: float = DEFAULT_FRICTION_SEARCH[0]
     high: float = DEFAULT_FRICTION_SEARCH[1]
     tolerance: float = DEFAULT_FRICTION_TOLERANCE
+    method: str = "linear"
 
     def check(self) -> "CriticalSearch":
+        if self.method not in METHODS:
+            raise ParameterError("critical_method", self.method, f"must be one of {', '.join(METHODS)}")
         if not 0 <= self.low < self.high <= 2.0:
             raise ParameterError("friction_range", f"{self.low:g}:{self.high:g}",
                                  "must satisfy 0 <= LOW < HIGH <= 2")
@@ -45,14 +57,15 @@ class CriticalSearch:
         return self
 
     def as_dict(self) -> dict:
-        return {"low": self.low, "high": self.high, "tolerance": self.tolerance}
+        return {"low": self.low, "high": self.high, "tolerance": self.tolerance, "method": self.method}
 
     @classmethod
-    def parse(cls, friction_range: str, tolerance: float = DEFAULT_FRICTION_TOLERANCE) -> "CriticalSearch":
+    def parse(cls, friction_range: str, tolerance: float = DEFAULT_FRICTION_TOLERANCE,
+              method: str = "linear") -> "CriticalSearch":
         """From a ``"LOW:HIGH"`` text (the command line's ``--friction-range``)."""
         low, _, high = str(friction_range).partition(":")
         try:
-            search = cls(float(low), float(high), tolerance)
+            search = cls(float(low), float(high), tolerance, method)
         except ValueError:
             raise ParameterError("friction_range", friction_range, "must look like LOW:HIGH") from None
         return search.check()
@@ -66,7 +79,8 @@ class SweepOutcome:
     computed: int
     reused: int
     run_info: dict
-    critical: list[dict] = field(default_factory=list)
+    critical: list[dict] = field(default_factory=list)     # one row per design (a critical search)
+    probes: list[dict] = field(default_factory=list)       # the time method's trial cases
 
 
 def _cost(case: Case) -> float:
@@ -113,6 +127,28 @@ def run_cases(executor, cases: list[Case], store: SweepStore, window: int, keep_
                 progress(total_done + computed, total, f"case {case.index}")
             submit_next()
     return computed
+
+
+def _linear_onset(design: Case, search: CriticalSearch) -> dict:
+    """The stability map's onset of self-excitation for one design."""
+    from ..linear.stability import critical_friction
+
+    found = critical_friction(design.config, search=(search.low, search.high), tolerance=search.tolerance)
+    return {"critical_friction": found.value, "status": found.status, "dynamic_ratio": found.dynamic_ratio,
+            "bracket_low": None if found.value is None else max(search.low, found.value - search.tolerance),
+            "bracket_high": found.value, "onset_time_s": found.at_time_s, "onset_frequency_Hz": found.frequency_Hz}
+
+
+def _linear_search(spec: SweepSpec, search: CriticalSearch, progress) -> list[dict]:
+    designs = spec.cases()
+    rows = []
+    for i, design in enumerate(designs):
+        onset = _linear_onset(design, search)
+        rows.append({**design.settings, "method": "linear", **onset, "tolerance": search.tolerance,
+                     "linear_critical_friction": onset["critical_friction"], "linear_status": onset["status"]})
+        if progress is not None:
+            progress(i + 1, len(designs), f"design {design.index}")
+    return rows
 
 
 def _critical_search(executor, spec: SweepSpec, store: SweepStore, search: CriticalSearch, window: int,
@@ -166,12 +202,15 @@ def _critical_search(executor, spec: SweepSpec, store: SweepStore, search: Criti
     for st in state:
         found = st["status"] == "found"
         onset = st["trials"].get(st["high"], {}) if found else {}
-        rows.append({**st["design"].settings,
+        linear = _linear_onset(st["design"], search)
+        rows.append({**st["design"].settings, "method": "time",
                      "critical_friction": st["high"] if found else None,
                      "status": st["status"], "bracket_low": st["low"] if found else None,
                      "bracket_high": st["high"] if found else None, "tolerance": search.tolerance,
                      "dynamic_ratio": ratio, "evaluations": len(st["trials"]),
-                     "f0_dominant_at_onset_Hz": onset.get("f0_dominant_Hz")})
+                     "onset_time_s": linear["onset_time_s"], "onset_frequency_Hz": linear["onset_frequency_Hz"],
+                     "f0_dominant_at_onset_Hz": onset.get("f0_dominant_Hz"),
+                     "linear_critical_friction": linear["critical_friction"], "linear_status": linear["status"]})
     return all_cases, rows
 
 
@@ -213,7 +252,7 @@ def run_sweep(spec: SweepSpec, out, *, executor: str = "process", workers: int |
             raise ParameterError("critical_friction", True, "searches friction.static itself; do not also "
                                  "sweep friction.static or friction.dynamic")
         if spec.base.friction.law != "stribeck":
-            raise SqueaklabError(f"friction.law = {spec.base['friction']['law']!r}: the critical friction is "
+            raise SqueaklabError(f"friction.law = {spec.base.friction.law!r}: the critical friction is "
                                  "searched on the stribeck law")
     store = SweepStore(out, spec, critical.as_dict() if critical else None)
     with open_executor(executor, workers, scheduler) as (pool, run_info):
@@ -221,23 +260,31 @@ def run_sweep(spec: SweepSpec, out, *, executor: str = "process", workers: int |
         before = store.finished()
         window = 2 * run_info["workers"]
         critical_rows: list[dict] = []
+        cases: list[Case] = []
         if critical is None:
             cases = spec.cases()
             store.write_manifest(run_info, cases)
             counted = (sum(c.config_hash in before for c in cases), len(cases))
             computed = run_cases(pool, cases, store, window, keep_runs, progress, counted)
+        elif critical.method == "linear":
+            store.write_manifest(run_info, [])
+            critical_rows, computed = _linear_search(spec, critical, progress), 0
         else:
             store.write_manifest(run_info, [])
             cases, critical_rows = _critical_search(pool, spec, store, critical, window, keep_runs, progress)
             computed = sum(c.config_hash not in before for c in cases)
             store.write_manifest(run_info, cases)
-    keys = spec.keys + (["friction.static", "friction.dynamic"] if critical else [])
-    store.write_summary(cases, keys)
-    if critical is not None:
-        store.write_table("critical_friction.csv",
-                          [*spec.keys, "critical_friction", "status", "bracket_low", "bracket_high",
-                           "tolerance", "dynamic_ratio", "evaluations", "f0_dominant_at_onset_Hz"],
-                          critical_rows)
-    rows = store.summary_rows(cases)
+    if critical is None:
+        store.write_summary(cases, spec.keys)
+        rows = store.summary_rows(cases)
+        probes = []
+    else:                               # one row per design; the time method's trials apart
+        store.write_table("summary.csv", ["case", *spec.keys, *CRITICAL_COLUMNS],
+                          [{"case": i, **row} for i, row in enumerate(critical_rows)])
+        rows = critical_rows
+        probes = store.summary_rows(cases)
+        if critical.method == "time":
+            store.write_summary(cases, spec.keys + ["friction.static", "friction.dynamic"], "critical_probes.csv")
     write_figures(store.folder, spec, rows, critical_rows)
-    return SweepOutcome(store.folder, cases, rows, computed, len(cases) - computed, run_info, critical_rows)
+    return SweepOutcome(store.folder, cases, rows, computed, len(cases) - computed, run_info, critical_rows,
+                        probes)

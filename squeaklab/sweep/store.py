@@ -117,9 +117,9 @@ class SweepStore:
                 rows.append({"case": case.index, **case.settings, **record["row"], "config_hash": case.config_hash})
         return rows
 
-    def write_summary(self, cases: list[Case], keys: list[str]) -> Path:
+    def write_summary(self, cases: list[Case], keys: list[str], filename: str = "summary.csv") -> Path:
         columns = ["case", *keys, *RESULT_COLUMNS, "config_hash"]
-        return self.write_table("summary.csv", columns, self.summary_rows(cases))
+        return self.write_table(filename, columns, self.summary_rows(cases))
 
 
 def _current(row) -> bool:
