@@ -39,7 +39,7 @@ CONFIG_OPTION = typer.Option(None, "--config", "-c", metavar="FILE", help="TOML 
 SET_OPTION = typer.Option([], "--set", "-s", metavar="SECTION.KEY=VALUE",
                           help="Override one config value (repeatable; each key once).")
 OVERWRITE_OPTION = typer.Option(False, "--overwrite", metavar="", help="Replace an existing output.")
-QUIET_OPTION = typer.Option(False, "--quiet", "-q", metavar="", help="No progress or summary.")
+QUIET_OPTION = typer.Option(False, "--quiet", "-q", metavar="", help="No progress (the result line stays).")
 
 
 def _plain_argument_help() -> None:
@@ -101,7 +101,7 @@ def config_command() -> None:
 def simulate_command(
     config: Optional[Path] = CONFIG_OPTION,
     set_: List[str] = SET_OPTION,
-    out: Optional[Path] = typer.Option(None, "--out", "-o", metavar="FILE",
+    out: Optional[str] = typer.Option(None, "--out", "-o", metavar="FILE",
                                        help=f"Result file (.npz) to write [default: {DEFAULT_RUN}]; "
                                             "a folder gets that name inside."),
     overwrite: bool = OVERWRITE_OPTION,
@@ -135,24 +135,22 @@ def simulate_command(
         saved = exc.result.save(path, overwrite=overwrite)
         raise IntegrationError(f"{exc}; the samples computed so far are in {saved}", exc.result) from None
     result.save(path, overwrite=overwrite)
-    if not quiet:
-        md = result.metadata
-        first = md["impact_velocity_m_s"]["first_onset_m_s"]
-        _say(f"wrote {path}: {md['duration_s']:.3f} s at {md['sample_rate_Hz']:.0f} Hz, "
-             f"{md['accepted_steps']:,} steps ({md['rejected_steps']:,} rejected) in "
-             f"{md['wall_time_s']:.2f} s; max penetration {1e6 * result.penetration_m.max():.3f} µm, "
-             f"peak normal force {result.normal_force_N.max():.0f} N (first impacts included)"
-             + (f", first impact δ̇⁻ {first:.3f} m/s" if first is not None else ""))
+    md = result.metadata
+    first = md["impact_velocity_m_s"]["first_onset_m_s"]
+    _say(f"wrote {path}: {md['duration_s']:.3f} s at {md['sample_rate_Hz']:.0f} Hz, "
+         f"{md['accepted_steps']:,} steps ({md['rejected_steps']:,} rejected) in "
+         f"{md['wall_time_s']:.2f} s; max penetration {1e6 * result.penetration_m.max():.3f} µm, "
+         f"peak normal force {result.normal_force_N.max():.0f} N (first impacts included)"
+         + (f", first impact δ̇⁻ {first:.3f} m/s" if first is not None else ""))
     if wav:
         try:
-            _write_listening(result, path, None, overwrite=overwrite, quiet=quiet, inputs=inputs)
+            _write_listening(result, path, None, overwrite=overwrite, inputs=inputs)
         except SqueaklabError as exc:
             raise SqueaklabError(f"wrote {path}, but no WAV: {exc.for_cli(FLAGS)}") from None
 
 
-def _write_listening(run, source: Path, out: Optional[Path], *, axis="principal", repeat=1,
-                     rate=48_000, gain=None, pcm16=False, overwrite=False, quiet=False,
-                     inputs=()) -> None:
+def _write_listening(run, source: Path, out: Optional[str], *, axis="principal", repeat=1,
+                     rate=48_000, gain=None, pcm16=False, overwrite=False, inputs=()) -> None:
     from squeaklab.sound.listening import write_listening
 
     listening, wav_path, sidecar = write_listening(
@@ -161,18 +159,17 @@ def _write_listening(run, source: Path, out: Optional[Path], *, axis="principal"
     if listening.clipped_samples:
         typer.echo(f"warning: {listening.clipped_samples} samples clipped at the fixed gain "
                    f"{listening.gain_m_s2_per_full_scale:g} m/s² per full scale", err=True)
-    if not quiet:
-        seconds = listening.samples.shape[0] / listening.sample_rate_Hz
-        _say(f"wrote {wav_path} ({seconds:.2f} s, {listening.sample_rate_Hz} Hz, "
-             f"{listening.channels} channel{'s' if listening.channels > 1 else ''}, "
-             f"{'PCM_16' if pcm16 else 'PCM_24'}; full scale = {listening.gain_m_s2_per_full_scale:.4g} m/s²) "
-             f"and {sidecar.name}")
+    seconds = listening.samples.shape[0] / listening.sample_rate_Hz
+    _say(f"wrote {wav_path} ({seconds:.2f} s, {listening.sample_rate_Hz} Hz, "
+         f"{listening.channels} channel{'s' if listening.channels > 1 else ''}, "
+         f"{'PCM_16' if pcm16 else 'PCM_24'}; full scale = {listening.gain_m_s2_per_full_scale:.4g} m/s²) "
+         f"and {sidecar.name}")
 
 
 @app.command("listen")
 def listen_command(
     run_path: Path = typer.Argument(..., metavar="RUN.npz", help="A squeaklab result."),
-    out: Optional[Path] = typer.Option(None, "--out", "-o", metavar="FILE",
+    out: Optional[str] = typer.Option(None, "--out", "-o", metavar="FILE",
                                        help="WAV file (default: audio_out/<run>.wav)."),
     repeat: int = typer.Option(1, "--repeat", metavar="N", help="Play the run N times back to back."),
     axis: str = typer.Option("principal", "--axis", metavar="principal|x|y|z|tangential|xyz",
@@ -196,7 +193,7 @@ def listen_command(
 def analyze_command(
     source: Path = typer.Argument(..., metavar="SOURCE",
                                   help="A squeaklab result (.npz) or a recording (WAV/FLAC/OGG)."),
-    out: Optional[Path] = typer.Option(None, "--out", "-o", metavar="DIR",
+    out: Optional[str] = typer.Option(None, "--out", "-o", metavar="DIR",
                                        help="Report folder (default: <source>-report next to it)."),
     at: List[float] = typer.Option([], "--at", metavar="SECONDS",
                                    help="Time for zooms and harmonics (repeatable)."),
@@ -210,8 +207,7 @@ def analyze_command(
 
     path, line = analyze_source(source, out, at_s=at, channel=channel, overwrite=overwrite,
                                 progress=_progress("analyze", quiet))
-    if not quiet:
-        _say(f"wrote {path}/ (report.html, report.md, summary.json, figures/): {line}")
+    _say(f"wrote {path}/ (report.html, report.md, summary.json, figures/): {line}")
 
 
 @app.command("compare")
@@ -225,7 +221,7 @@ def compare_command(
                                           help="Start of the squeak in the recordings."),
     end: Optional[float] = typer.Option(None, "--end", metavar="SECONDS",
                                         help="End of the squeak in the recordings."),
-    out: Path = typer.Option(Path(DEFAULT_COMPARE), "--out", "-o", metavar="DIR", help="Output folder."),
+    out: str = typer.Option(DEFAULT_COMPARE, "--out", "-o", metavar="DIR", help="Output folder."),
     overwrite: bool = OVERWRITE_OPTION,
 ) -> None:
     """Predicted squeak f0 of runs beside recordings and published measurements."""
@@ -243,7 +239,7 @@ def stability_command(
     config: Optional[Path] = CONFIG_OPTION,
     set_: List[str] = SET_OPTION,
     points: int = typer.Option(500, "--points", metavar="N", help="Instants per gait cycle."),
-    out: Path = typer.Option(Path("squeaklab-stability"), "--out", "-o", metavar="DIR",
+    out: str = typer.Option("squeaklab-stability", "--out", "-o", metavar="DIR",
                              help="Output folder: stability.csv, stability.json, stability.png."),
     run_path: Optional[Path] = typer.Option(None, "--run", metavar="RUN.npz",
                                             help="Overlay this run's squeak f0 on the frequency panel."),
@@ -261,10 +257,9 @@ def stability_command(
     path, lines = stability_report(config, overrides=set_, out=out, points=points, run_path=run_path,
                                    find_critical=critical, target_friction=calibrate,
                                    overwrite=overwrite)
-    if not quiet:
-        for line in lines:
-            _say(line)
-        _say(f"wrote {path}/ (stability.csv, stability.json, stability.png)")
+    for line in lines:
+        _say(line)
+    _say(f"wrote {path}/ (stability.csv, stability.json, stability.png)")
 
 
 @app.command("sweep")
@@ -292,26 +287,26 @@ def sweep_command(
                                             help="dask scheduler (default: DASK_SCHEDULER_ADDRESS, or a local cluster)."),
     keep_runs: bool = typer.Option(False, "--keep-runs", metavar="", help="Also keep every case's result (.npz)."),
     yes: bool = typer.Option(False, "--yes", metavar="", help="Run a sweep of more than 10000 cases."),
-    out: Path = typer.Option(..., "--out", "-o", metavar="DIR", help="Sweep folder (an existing one is resumed)."),
+    out: str = typer.Option(..., "--out", "-o", metavar="DIR", help="Sweep folder (an existing one is resumed)."),
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Run a design sweep over any config keys (resumable), tabulate and plot it."""
     from squeaklab.sweep import CriticalSearch, build_spec, run_sweep
 
     sweep_spec = build_spec(config, set_, param, spec, yes=yes)
-    search = CriticalSearch.parse(friction_range, tolerance, critical_method) if critical else None
+    search = CriticalSearch.parse(friction_range, tolerance, critical_method)   # checked even when unused
+    search = search if critical else None
     outcome = run_sweep(sweep_spec, out, executor=executor, workers=workers, scheduler=scheduler,
                         keep_runs=keep_runs, critical=search, progress=_progress("sweep", quiet, "cases"))
-    if not quiet:
-        if outcome.cases:
-            failed = sum(1 for r in (outcome.probes or outcome.rows) if r.get("error"))
-            _say(f"{len(outcome.cases)} cases: {outcome.computed} computed, {outcome.reused} already done"
-                 + (f", {failed} failed (see the error column)" if failed else "")
-                 + f"; {outcome.run_info['executor']} with {outcome.run_info['workers']} worker(s)")
-        for row in outcome.critical:
-            _say(f"  {_critical_line(row, sweep_spec.keys)}")
-        _say(f"wrote {outcome.folder}/ (summary.csv, sweep.json, cases/, figures/"
-             + (", critical_probes.csv" if outcome.probes else "") + ")")
+    if outcome.cases:
+        failed = sum(1 for r in (outcome.probes or outcome.rows) if r.get("error"))
+        _say(f"{len(outcome.cases)} cases: {outcome.computed} computed, {outcome.reused} already done"
+             + (f", {failed} failed (see the error column)" if failed else "")
+             + f"; {outcome.run_info['executor']} with {outcome.run_info['workers']} worker(s)")
+    for row in outcome.critical:
+        _say(f"  {_critical_line(row, sweep_spec.keys)}")
+    _say(f"wrote {outcome.folder}/ (summary.csv, sweep.json, cases/, figures/"
+         + (", critical_probes.csv" if outcome.probes else "") + ")")
 
 
 def _critical_line(row: dict, keys: list[str]) -> str:
@@ -333,7 +328,7 @@ def sweep_plot_command(
     folder: Path = typer.Argument(..., metavar="DIR", help="A sweep folder."),
     x: str = typer.Argument(..., metavar="X", help="Column for the x axis (a swept key)."),
     y: str = typer.Argument(..., metavar="Y", help="Column for the y axis (a result)."),
-    out: Optional[Path] = typer.Option(None, "--out", "-o", metavar="FILE",
+    out: Optional[str] = typer.Option(None, "--out", "-o", metavar="FILE",
                                        help="PNG to write (default: DIR/figures/Y_vs_X.png)."),
     overwrite: bool = OVERWRITE_OPTION,
 ) -> None:

@@ -414,3 +414,92 @@ def test_result_repr_is_short(run_file):
 def test_every_result_array_has_a_unit_and_a_documented_shape():
     for spec in RESULT_ARRAYS:
         assert spec.width in (1, 3) and spec.unit is not None, spec
+
+
+# --- bad input to the newer commands (issue 14) --------------------------------------------
+
+SPEC_CASES = {
+    "start_not_a_number": ('[[axis]]\nkey = "friction.static"\nstart = "a"\nstop = 0.3\ncount = 3\n',
+                           "start and stop must be numbers"),
+    "axis_not_a_list": ("axis = 5\n", "axis = 5: must be a list"),
+    "values_not_a_list": ('[[axis]]\nkey = "friction.static"\nvalues = 0.2\n', "values = 0.2: must be a list"),
+    "key_not_a_name": ('[[axis]]\nkeys = [["friction.static"]]\nvalues = [[0.1]]\n', "is not a key name"),
+    "count_not_whole": ('[[axis]]\nkey = "friction.static"\nstart = 0.1\nstop = 0.3\ncount = 2.5\n',
+                        "count a whole number"),
+}
+
+
+@pytest.mark.parametrize("body, fragment", SPEC_CASES.values(), ids=SPEC_CASES.keys())
+def test_a_sweep_spec_of_the_wrong_types_is_one_line(tmp_path, body, fragment):
+    spec = tmp_path / "spec.toml"
+    spec.write_text(body)
+    assert_one_line_error(run_cli("sweep", "--spec", spec, "--out", tmp_path / "s"), fragment)
+    assert not (tmp_path / "s").exists()
+
+
+@pytest.fixture(scope="module")
+def small_sweep(tmp_path_factory):
+    out = tmp_path_factory.mktemp("sweeps") / "small"
+    result = run_cli("sweep", "--executor", "serial", "--set", "gait.period_s=0.06",
+                     "--param", "friction.static=0.1,0.2", "--out", out, "--quiet")
+    assert result.exit_code == 0, result.output
+    return out
+
+
+def _copy(folder: Path, tmp_path: Path) -> Path:
+    import shutil
+
+    return Path(shutil.copytree(folder, tmp_path / folder.name))
+
+
+@pytest.mark.parametrize("damage, fragment", [
+    (lambda f: (f / "sweep.json").write_text("[]"), "is not one squeaklab wrote"),
+    (lambda f: (f / "sweep.json").write_text('{"identity": {"axes": [{"ke'), "cannot be read"),
+    (lambda f: (f / "summary.csv").write_bytes(bytes(range(256)) * 4), "is not a CSV table"),
+], ids=["manifest_a_list", "manifest_truncated", "table_garbage"])
+def test_sweep_plot_of_a_damaged_folder_is_one_line(tmp_path, small_sweep, damage, fragment):
+    folder = _copy(small_sweep, tmp_path)
+    damage(folder)
+    assert_one_line_error(run_cli("sweep-plot", folder, "friction.static", "max_penetration_m"), fragment)
+
+
+def test_sweep_plot_of_a_sweep_without_figures_and_of_a_text_column(tmp_path, small_sweep):
+    folder = _copy(small_sweep, tmp_path)
+    result = run_cli("sweep-plot", folder, "friction.static", "max_penetration_m")
+    assert result.exit_code == 0 and (folder / "figures" / "max_penetration_m_vs_friction.static.png").is_file()
+    assert_one_line_error(run_cli("sweep-plot", folder, "friction.static", "config_hash"), "no numbers to plot")
+
+
+def test_a_damaged_case_file_is_computed_again(tmp_path, small_sweep):
+    folder = _copy(small_sweep, tmp_path)
+    case = sorted((folder / "cases").glob("*.json"))[0]
+    case.write_bytes(bytes(range(200, 256)) * 3)
+    result = run_cli("sweep", "--executor", "serial", "--set", "gait.period_s=0.06",
+                     "--param", "friction.static=0.1,0.2", "--out", folder)
+    assert result.exit_code == 0, result.output
+    assert "1 computed, 1 already done" in result.stdout
+    json.loads(case.read_text())
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["simulate", "--out", ""], "--out '': is empty"),
+    (["listen", "RUN", "--out", ""], "--out '': is empty"),
+    (["analyze", "RUN", "--out", ""], "--out '': is empty"),
+    (["stability", "--out", ""], "--out '': is empty"),
+    (["sweep", "--param", "friction.static=0.1,0.2", "--out", ""], "--out '': is empty"),
+    (["sweep", "--param", "friction.static=0.1,0.2", "--friction-range", "0.6:0.1", "--out", "X"],
+     "--friction-range = '0.6:0.1': must satisfy 0 <= LOW < HIGH <= 2"),
+    (["sweep", "--param", "friction.static=0.1,0.2", "--friction-range", "a:b", "--out", "X"],
+     "must look like LOW:HIGH"),
+    (["sweep", "--param", "implant.head_radius_m=0.014", "--critical-friction",
+      "--critical-friction-method", "both", "--out", "X"], "--critical-friction-method = 'both'"),
+    (["compare", "RUN", "--start", "3", "--end", "1", "--out", "EXISTING"], "--end 1.0: must be after the start"),
+    (["simulate", "--set", "implant.foo=1"], "[implant] has head_radius_m"),
+], ids=["simulate", "listen", "analyze", "stability", "sweep", "friction_range_reversed",
+        "friction_range_text", "critical_method", "compare_window_first", "unknown_key_no_far_guess"])
+def test_arguments_are_checked_before_anything_else(tmp_path, run_file, args, fragment):
+    (tmp_path / "EXISTING").mkdir()
+    args = [str(run_file[0]) if a == "RUN" else str(tmp_path / a) if a in ("X", "EXISTING") else a for a in args]
+    before = sorted(p.name for p in tmp_path.iterdir())
+    assert_one_line_error(run_cli(*args), fragment)
+    assert sorted(p.name for p in tmp_path.iterdir()) == before

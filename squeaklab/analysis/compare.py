@@ -47,6 +47,17 @@ def f0_of_run(run, label: str) -> F0Set:
     return _sounding(analyze_run_squeak(run), label, "run")
 
 
+def check_window(start_s: float | None, end_s: float | None) -> None:
+    """What can be said of a recording window before any file is read."""
+    from ..inputs.config import argument
+
+    start = 0.0 if start_s is None else argument("start_s", start_s, low=0.0, high=1e7, unit="s")
+    if end_s is not None:
+        end = argument("end_s", end_s, low=0.0, high=1e7, unit="s")
+        if end <= start:
+            raise SqueaklabError(f"{name('end_s')} {end_s!r}: must be after the start ({start:.4g} s)")
+
+
 def f0_of_recording(recording, label: str, start_s: float | None = None,
                     end_s: float | None = None) -> F0Set:
     from .squeak import analyze_squeak

@@ -101,7 +101,7 @@ class PathLengths(Section):
     contact_path_gait_scale_length_m: float
     ideal_path_length_m: float
     sliding_track_length_m: float
-    sliding_distance_m: float
+    sliding_distance_settled_m: float    # ∫|v_t| dt over the settled contact (design: per cycle)
     angle_from_ideal_deg: dict
 
 
@@ -113,7 +113,8 @@ class VibrationAmplitude(Section):
 
 @dataclass(frozen=True)
 class Moments(Section):
-    max_abs_Nm: tuple
+    max_magnitude_Nm: float          # the largest |M|: DesignMetrics.max_moment_Nm
+    max_abs_Nm: tuple                # the largest |M_x|, |M_y|, |M_z|
     max_oscillation_range_Nm: tuple
     envelope_window_s: float
 
@@ -297,7 +298,7 @@ def _paths(run, vib: Vibration, settled: SettledSeries) -> tuple[PathLengths, Pa
         contact_path_gait_scale_length_m=float(lengths["contact_path_gait_scale_m"][-1]),
         ideal_path_length_m=float(lengths["ideal_path_m"][-1]),
         sliding_track_length_m=float(lengths["sliding_track_m"][-1]),
-        sliding_distance_m=float(lengths["sliding_distance_m"][-1]),
+        sliding_distance_settled_m=float(lengths["sliding_distance_m"][-1]),
         angle_from_ideal_deg={"mean": float(np.nanmean(offset)), "max": float(np.nanmax(offset))})
     return numbers, PathSeries(contact, ideal, gait_scale, track, on_head, lengths)
 
@@ -314,7 +315,7 @@ def _loads(run, vib: Vibration, settled: SettledSeries, metrics: DesignMetrics):
     wear = metrics.wear_J_per_cycle
     wear_ideal = (loads.ideal_sliding_work(t[s:], run.load_N[s:], run.angular_velocity_rad_s[s:],
                                            run.config.implant.head_radius_m) * settled.per_cycle)
-    moments = Moments(np.abs(run.moment_Nm[s:]).max(axis=0).tolist(),
+    moments = Moments(metrics.max_moment_Nm, np.abs(run.moment_Nm[s:]).max(axis=0).tolist(),
                       (moment_hi - moment_lo)[clear:-clear or None].max(axis=0).tolist(), ENVELOPE_WINDOW_S)
     stress = ContactStress(metrics.peak_pressure_Pa, float(run.contact_radius_m[s:].max()),
                            float((pressure_hi - pressure_lo)[clear:-clear or None].max()))

@@ -77,10 +77,18 @@ def output_path(out: str | Path | None, default_name: str, default_dir: str | Pa
     ``default_dir`` when ``out`` is None."""
     if out is None:
         return Path(default_dir) / default_name
-    text = os.fspath(out)
+    text = os.fspath(require_name(out))
     if text.endswith(os.sep) or Path(text).is_dir():
         return Path(text) / default_name
     return Path(text)
+
+
+def require_name(out, param: str = "path"):
+    """``out`` itself, unless it is an empty name (which ``Path`` would read as the current
+    folder: ``--out ''`` must not write over ``.``)."""
+    if isinstance(out, str) and not out.strip():
+        raise OutputError(out, "is empty; give a file or folder name", param)
+    return out
 
 
 def _same_file(a: Path, b: Path) -> bool:
@@ -97,7 +105,7 @@ def check_output(path: str | Path, *, overwrite: bool = False, folder: bool = Fa
     one that exists (unless ``overwrite``), is one of the command's ``inputs``, has the
     wrong kind (a folder where a file goes, or the reverse) or suffix, or whose parent
     folder is missing or not writable."""
-    path = Path(path)
+    path = Path(require_name(path, param))
     if suffixes and path.suffix.lower() not in suffixes:
         raise OutputError(path, f"must end in {' or '.join(suffixes)}", param)
     for source in inputs:

@@ -169,9 +169,20 @@ SECTIONS: tuple[str, ...] = tuple(dict.fromkeys(f.section for f in SCHEMA))
 RUN_ONLY_SECTIONS = ("resources",)
 
 
+SUGGEST_CUTOFF = 0.75     # difflib similarity: a typo, not merely a key of similar length
+
+
 def suggest_key(key: str) -> str:
-    close = difflib.get_close_matches(key, list(FIELDS), n=1, cutoff=0.5)
-    return f"; did you mean {close[0]}?" if close else ""
+    """A close match only when it is close (a typo), else the keys of the section named."""
+    close = difflib.get_close_matches(key, list(FIELDS), n=1, cutoff=SUGGEST_CUTOFF)
+    if close:
+        return f"; did you mean {close[0]}?"
+    section, _, leaf = key.partition(".")
+    keys = [f.key for f in SCHEMA if f.section == section]
+    if not keys:
+        return ""
+    close = difflib.get_close_matches(leaf, keys, n=1, cutoff=SUGGEST_CUTOFF)
+    return f"; did you mean {section}.{close[0]}?" if close else f"; [{section}] has {', '.join(keys)}"
 
 
 def _coerce(field: Field, value):

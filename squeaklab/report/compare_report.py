@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.compare import RANGE_HZ, F0Set, compare, f0_of_recording, f0_of_run
+from ..analysis.compare import RANGE_HZ, F0Set, check_window, compare, f0_of_recording, f0_of_run
 from ..analysis.literature import MEASURED_SQUEAKS
 from ..base import files
 from ..base.errors import SqueaklabError, name
@@ -141,6 +141,7 @@ def compare_files(run_paths: list, recording_paths: list, out, *, channel: int |
     if not run_paths and not recording_paths:
         raise SqueaklabError(f"compare: give at least one run ({name('run_paths')}) or recording "
                              f"({name('recording_paths')})")
+    check_window(start_s, end_s)
     files.check_output(out, overwrite=overwrite, folder=True, inputs=[*run_paths, *recording_paths])
     sets = [f0_of_run(load_result(p), Path(p).stem) for p in run_paths]
     sets += [f0_of_recording(read_recording(p, channel), Path(p).name, start_s, end_s)

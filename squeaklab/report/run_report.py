@@ -134,11 +134,13 @@ def run_document(a, source: str) -> Document:
         f"Contact normal {number(p.angle_from_ideal_deg['mean'])}° from the load on average, "
         f"{number(p.angle_from_ideal_deg['max'])}° at most.",
         f"Sliding track of the head point under the settled contact (t = {si(p.tracked_from_s, 's')}): "
-        f"{si(p.sliding_track_length_m, 'm')}; relative sliding ∫|v_t|dt: {si(p.sliding_distance_m, 'm')}.",
+        f"{si(p.sliding_track_length_m, 'm')}; relative sliding ∫|v_t|dt over the settled contact: "
+        f"{si(p.sliding_distance_settled_m, 'm')} ({si(a.design.sliding_distance_m, 'm')} per gait cycle).",
     ])])
     mo, cs, edge = a.moments, a.contact_stress, a.edge_loading
     loads = Section("Moments, stress, edge loading, wear", [Bullets([
-        "Largest |moment| x, y, z: " + ", ".join(si(x, "N m") for x in mo.max_abs_Nm)
+        f"Largest |moment| {si(mo.max_magnitude_Nm, 'N m')} (per axis x, y, z: "
+        + ", ".join(si(x, "N m") for x in mo.max_abs_Nm) + ")"
         + "; largest range within 5 ms: " + ", ".join(si(x, "N m") for x in mo.max_oscillation_range_Nm) + ".",
         f"Peak Hertz pressure {si(cs.max_pressure_Pa, 'Pa')}, contact radius up to {si(cs.max_contact_radius_m, 'm')}, "
         f"pressure range within 5 ms up to {si(cs.max_oscillation_range_Pa, 'Pa')}.",
@@ -358,7 +360,7 @@ def analyze_source(source: str | Path, out: str | Path | None = None, *, at_s=No
     """Report on a result file or a recording; returns (report folder, one-line summary).
     The folder defaults to ``<source>-report`` beside the source."""
     source = Path(source)
-    out = Path(out) if out is not None else source.with_name(f"{source.stem}-report")
+    out = Path(files.require_name(out)) if out is not None else source.with_name(f"{source.stem}-report")
     files.check_output(out, overwrite=overwrite, folder=True, inputs=[source])
     if source_kind(source) == "result":
         from ..simulation.result import load_result

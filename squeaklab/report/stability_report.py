@@ -135,10 +135,12 @@ def stability_report(config=None, *, overrides=None, out, points: int = DEFAULT_
     if target_friction is not None:
         calibration = calibrate_damping(target_friction, cfg, points=points)
         cfg = cfg.with_values({"support.damping_N_s_m": calibration.damping_N_s_m})
-        lines.append(f"support.damping_N_s_m = {calibration.damping_N_s_m:.5g} N s/m puts the critical "
-                     f"static friction at {calibration.critical.value:.3g}; as a modal damping ratio of "
-                     f"the pendulum mode that is {calibration.modal_damping_ratio:.3g} at the onset "
-                     f"({calibration.pendulum_frequency_Hz:.0f} Hz)")
+        found = calibration.critical
+        onset = (f"puts the critical static friction at {found.value:.3g}" if found.value is not None
+                 else f"leaves the critical static friction unfound ({found.status})")
+        lines.append(f"support.damping_N_s_m = {calibration.damping_N_s_m:.5g} N s/m {onset}; as a modal "
+                     f"damping ratio of the pendulum mode that is {calibration.modal_damping_ratio:.3g} at the "
+                     f"onset ({calibration.pendulum_frequency_Hz:.0f} Hz)")
     m = stability(cfg, points=points)
     critical = calibration.critical if calibration else (critical_friction(cfg, points=points)
                                                          if find_critical else None)

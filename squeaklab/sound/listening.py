@@ -248,7 +248,7 @@ def write_listening(run, source: str | Path, out: str | Path | None = None, *, a
     -------
     (Listening, wav path, sidecar path)
     """
-    target = files.output_path(out, default_wav_path(source).name) if out else default_wav_path(source)
+    target = (default_wav_path(source) if out is None else files.output_path(out, default_wav_path(source).name))
     listening = listening_signal(run, axis=axis, repeat=repeat, rate=rate,
                                  gain_m_s2_per_full_scale=gain_m_s2_per_full_scale, source=str(source))
     wav_path, sidecar = write_wav(listening, target, subtype="PCM_16" if pcm16 else "PCM_24",

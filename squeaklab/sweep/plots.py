@@ -9,10 +9,10 @@
 from __future__ import annotations
 
 import csv
-import json
+import math
 from pathlib import Path
 
-from ..analysis.fits import HEAD_RADIUS, head_size_fits
+from ..analysis.fits import HEAD_RADIUS, as_float, head_size_fits
 from ..base import files
 from ..base.errors import SqueaklabError
 
@@ -42,13 +42,20 @@ def write_figures(folder: Path, spec, rows: list[dict], critical_rows: list[dict
 
 def read_table(folder: Path) -> tuple[list[dict], list[str]]:
     """The rows of ``folder/summary.csv`` and the sweep's keys (from sweep.json)."""
+    from .store import read_manifest
+
     table = Path(folder) / "summary.csv"
     manifest = Path(folder) / "sweep.json"
     if not table.is_file() or not manifest.is_file():
         raise SqueaklabError(f"{str(folder)!r}: not a sweep folder (no summary.csv and sweep.json)")
-    with table.open(newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    keys = [k for axis in json.loads(manifest.read_text())["identity"]["axes"] for k in axis["keys"]]
+    keys = [k for axis in read_manifest(manifest, "folder")["identity"]["axes"] for k in axis["keys"]]
+    try:
+        with table.open(newline="", encoding="utf-8") as fh:
+            rows = list(csv.DictReader(fh))
+    except (UnicodeDecodeError, csv.Error):
+        raise SqueaklabError(f"{str(table)!r}: is not a CSV table squeaklab wrote") from None
+    if rows and None in rows[0]:
+        raise SqueaklabError(f"{str(table)!r}: its rows do not match its header; it is damaged")
     return rows, keys
 
 
@@ -67,8 +74,12 @@ def plot_columns(folder, x: str, y: str, out=None, overwrite: bool = False) -> P
             close = difflib.get_close_matches(column, columns, n=1)
             raise SqueaklabError(f"{column!r}: not a column of summary.csv" + (f"; did you mean {close[0]!r}?" if close else "")
                                  + f" (columns: {', '.join(columns)})")
-    path = Path(out) if out else Path(folder) / "figures" / f"{y}_vs_{x}.png"
+    numbers = [as_float(r[y]) if r[y] not in ("True", "False") else 1.0 for r in rows]
+    if not any(math.isfinite(v) for v in numbers):
+        raise SqueaklabError(f"{y!r}: has no numbers to plot (a text column, or empty in every row)")
+    path = Path(files.require_name(out)) if out is not None else Path(folder) / "figures" / f"{y}_vs_{x}.png"
+    if out is None:
+        path.parent.mkdir(exist_ok=True)   # a sweep drew no figure of its own yet
     files.check_output(path, overwrite=overwrite, suffixes=(".png",))
-    path.parent.mkdir(exist_ok=True)
     return write_png(lambda: columns_figure(rows, [k for k in keys if k in columns], x, y), path,
                      overwrite=overwrite)

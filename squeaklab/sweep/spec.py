@@ -177,21 +177,46 @@ def _axis(keys: list[str], points: list[tuple], where: str) -> Axis:
     return Axis(tuple(keys), tuple(checked))
 
 
+def _listed(entry: dict, name_: str, at: str) -> list:
+    value = entry.get(name_, [])
+    if not isinstance(value, list):
+        raise SqueaklabError(f"{at}: {name_} = {value!r}: must be a list [...]")
+    return value
+
+
+def _key_name(key, at: str) -> str:
+    if not isinstance(key, str):
+        raise SqueaklabError(f"{at}: {key!r} is not a key name; give \"section.key\"")
+    return _check_key(key, at)
+
+
+def _numbers(entry: dict, at: str) -> tuple[float, float, int]:
+    try:
+        start, stop = float(entry["start"]), float(entry["stop"])
+        count = entry["count"]
+        if isinstance(count, bool) or not isinstance(count, int):
+            raise ValueError
+    except (TypeError, ValueError):
+        raise SqueaklabError(f"{at}: start = {entry['start']!r}, stop = {entry['stop']!r}, count = "
+                             f"{entry['count']!r}: start and stop must be numbers and count a whole number") from None
+    return start, stop, count
+
+
 def _axes_from_toml(data: dict, where: str) -> list[Axis]:
     axes = []
-    for i, entry in enumerate(data.get("axis", [])):
+    for i, entry in enumerate(_listed(data, "axis", where)):
         at = f"{where} [[axis]] {i + 1}"
         if not isinstance(entry, dict):
             raise SqueaklabError(f"{at}: must be a table")
         if "keys" in entry:
-            keys = [_check_key(k, at) for k in entry["keys"]]
-            axes.append(_axis(keys, [tuple(p) if isinstance(p, list) else (p,) for p in entry.get("values", [])], at))
+            keys = [_key_name(k, at) for k in _listed(entry, "keys", at)]
+            axes.append(_axis(keys, [tuple(p) if isinstance(p, list) else (p,) for p in _listed(entry, "values", at)], at))
         elif "key" in entry:
-            key = _check_key(entry["key"], at)
+            key = _key_name(entry["key"], at)
             if "values" in entry:
-                axes.append(_axis([key], [(v,) for v in entry["values"]], at))
+                axes.append(_axis([key], [(v,) for v in _listed(entry, "values", at)], at))
             elif {"start", "stop", "count"} <= set(entry):
-                values = _evenly(key, float(entry["start"]), float(entry["stop"]), int(entry["count"]), at)
+                values = _evenly(key, *_numbers(entry, at), at)
                 axes.append(_axis([key], [(v,) for v in values], at))
             else:
                 raise SqueaklabError(f"{at}: give values = [...] or start, stop and count")

@@ -37,7 +37,7 @@ def spec_identity(spec: SweepSpec, critical: dict | None) -> dict:
 
 class SweepStore:
     def __init__(self, out, spec: SweepSpec, critical: dict | None = None):
-        self.folder = Path(out)
+        self.folder = Path(files.require_name(out, "out"))
         self.spec = spec
         self.identity = spec_identity(spec, critical)
         self.cases_dir = self.folder / CASES
@@ -54,10 +54,7 @@ class SweepStore:
                     raise SqueaklabError(f"{name('out')} {str(self.folder)!r}: holds files but no sweep.json; "
                                          f"it is not a sweep folder (choose another {name('out')})")
             else:
-                try:
-                    previous = json.loads(manifest.read_text())
-                except (OSError, json.JSONDecodeError):
-                    raise SqueaklabError(f"{name('out')} {str(self.folder)!r}: its sweep.json cannot be read") from None
+                previous = read_manifest(manifest, name('out'))
                 if previous.get("identity", {}).get("hash") != self.identity["hash"]:
                     raise SqueaklabError(
                         f"{name('out')} {str(self.folder)!r}: holds a different sweep ({_describe(previous)}); "
@@ -83,8 +80,8 @@ class SweepStore:
         for path in sorted(self.cases_dir.glob("*.json")):
             try:
                 record = json.loads(path.read_text())
-            except (OSError, json.JSONDecodeError):
-                continue                      # a torn file cannot exist (atomic writes); skip a foreign one
+            except (OSError, ValueError):   # damaged or foreign (not UTF-8, not JSON): computed again
+                continue
             if isinstance(record, dict) and "config_hash" in record and _current(record.get("row")):
                 out[record["config_hash"]] = record
         return out
@@ -120,6 +117,19 @@ class SweepStore:
     def write_summary(self, cases: list[Case], keys: list[str], filename: str = "summary.csv") -> Path:
         columns = ["case", *keys, *RESULT_COLUMNS, "config_hash"]
         return self.write_table(filename, columns, self.summary_rows(cases))
+
+
+def read_manifest(path: Path, param: str) -> dict:
+    """A sweep folder's sweep.json, checked to be what a sweep writes, or one line why not."""
+    try:
+        manifest = json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        raise SqueaklabError(f"{param} {str(Path(path).parent)!r}: its sweep.json cannot be read (not JSON)") from None
+    identity = manifest.get("identity") if isinstance(manifest, dict) else None
+    axes = identity.get("axes") if isinstance(identity, dict) else None
+    if not isinstance(axes, list) or not all(isinstance(a, dict) and isinstance(a.get("keys"), list) for a in axes):
+        raise SqueaklabError(f"{param} {str(Path(path).parent)!r}: its sweep.json is not one squeaklab wrote")
+    return manifest
 
 
 def _current(row) -> bool:
