@@ -66,6 +66,68 @@ def test_every_executor_gives_the_same_rows(tmp_path, serial_sweep, executor):
     assert table(out).equals(table(serial_sweep[0]))
 
 
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_a_sweep_on_a_real_scheduler_and_worker_pair_on_loopback(tmp_path, serial_sweep):
+    """`dask scheduler` and `dask worker` as separate processes (as on a cluster), on
+    127.0.0.1 only; both are ended by the test, whatever happens."""
+    import shutil
+    import subprocess
+    import sys
+    import time
+
+    dask = shutil.which("dask", path=str(Path(sys.executable).parent)) or shutil.which("dask")
+    assert dask, "the test extra installs dask.distributed and its command"
+    address = f"tcp://127.0.0.1:{_free_port()}"
+    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
+    scheduler = subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", address.rsplit(":", 1)[1],
+                                  "--no-dashboard"], **quiet)
+    worker = None
+    try:
+        worker = subprocess.Popen([dask, "worker", address, "--nworkers", "1", "--nthreads", "1",
+                                   "--no-dashboard", "--host", "127.0.0.1"], **quiet)
+        deadline = time.monotonic() + 60
+        from distributed import Client
+
+        while True:             # until the worker has joined (bounded)
+            try:
+                with Client(address, timeout=5, set_as_default=False) as client:
+                    if client.nthreads():
+                        break
+            except OSError:
+                pass
+            assert time.monotonic() < deadline, "the loopback worker did not join within 60 s"
+            time.sleep(0.5)
+        out = tmp_path / "remote"
+        outcome = run_sweep(build_spec(overrides=QUICK, params=FOUR), out, executor="dask", scheduler=address)
+        assert outcome.run_info["scheduler"] == address and outcome.run_info["workers"] == 1
+        assert table(out).equals(table(serial_sweep[0]))
+    finally:
+        for process in (worker, scheduler):
+            if process is not None:
+                process.terminate()
+        for process in (worker, scheduler):
+            if process is not None:
+                try:
+                    process.wait(timeout=10)
+                except subprocess.TimeoutExpired:
+                    process.kill()
+
+
+def test_scheduler_addresses_are_checked_before_connecting(tmp_path):
+    spec = build_spec(overrides=QUICK, params=["friction.static=0.1,0.2"])
+    for address in ("not an address", "tcp://127.0.0.1", "10.0.0.5:port"):
+        with pytest.raises(SqueaklabError, match="not a scheduler address"):
+            run_sweep(spec, tmp_path / "a", executor="dask", scheduler=address)
+    assert not (tmp_path / "a").exists()
+
+
 def test_a_finished_sweep_computes_nothing_again(serial_sweep):
     out, _ = serial_sweep
     before = (out / "summary.csv").read_text()
@@ -279,3 +341,51 @@ def test_derived_values_follow_the_swept_keys():
     assert by_setting[(0.020, "biolox-delta")]["head_mass_kg"] == pytest.approx(4370 * 4 / 3 * math.pi * 0.02**3)
     assert by_setting[(0.014, "biolox-forte")]["youngs_modulus_Pa"] == 380e9
     assert by_setting[(0.014, "biolox-forte")]["density_kg_m3"] == 3970.0
+
+
+def _children(pid: int) -> set[int]:
+    found = set()
+    for task in Path(f"/proc/{pid}/task").glob("*"):
+        text = (task / "children").read_text() if (task / "children").exists() else ""
+        found |= {int(p) for p in text.split()}
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().split(")")[-1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
+
+
+@pytest.mark.parametrize("how", ["SIGINT", "SIGKILL"])
+def test_the_workers_end_with_the_sweep(tmp_path, how):
+    """SIGINT to the sweep alone stops it (exit 130, finished cases kept); after SIGKILL of the
+    sweep alone its worker processes end too (they ask Linux for SIGTERM when it dies)."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "interrupted"
+    command = [sys.executable, "-c", "import sys; from squeaklab.cli.main import main; sys.exit(main(sys.argv[1:]))",
+               "sweep", "--set", "gait.period_s=0.5", "--param", "implant.head_radius_m=0.014,0.016,0.018,0.020",
+               "--executor", "process", "--workers", "2", "--out", str(out), "--quiet"]
+    sweep = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    workers: set[int] = set()
+    while len(workers) < 2 and time.monotonic() < deadline and sweep.poll() is None:
+        workers = {p for p in _children(sweep.pid) if "spawn" in Path(f"/proc/{p}/cmdline").read_text()}
+        time.sleep(0.2)
+    while not list((out / "cases").glob("*.json")) and time.monotonic() < deadline and sweep.poll() is None:
+        time.sleep(0.2)
+    assert sweep.poll() is None and workers, "the sweep ended before it could be interrupted"
+    sweep.send_signal(getattr(signal, how))
+    code = sweep.wait(timeout=60)
+    assert code == (130 if how == "SIGINT" else -signal.SIGKILL), sweep.stderr.read()
+    gone = time.monotonic() + 30
+    while any(_alive(p) for p in workers) and time.monotonic() < gone:
+        time.sleep(0.2)
+    assert not any(_alive(p) for p in workers)
+    assert list((out / "cases").glob("*.json"))                    # what finished is kept

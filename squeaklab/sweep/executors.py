@@ -17,12 +17,34 @@ import contextlib
 import logging
 import multiprocessing
 import os
+import re
 
 from ..base.errors import SqueaklabError, name
 from .worker import init_worker
 
 EXECUTORS = ("serial", "process", "dask")
 SCHEDULER_TIMEOUT_S = 10
+# what dask's comm layer can connect to: [protocol://]host:port
+SCHEDULER_ADDRESS = re.compile(r"^((tcp|tls|ucx|ws|wss)://)?(\[[0-9a-fA-F:]+\]|[A-Za-z0-9._-]+):\d{1,5}$")
+
+
+def check_scheduler_address(address: str) -> str:
+    if not SCHEDULER_ADDRESS.match(address or ""):
+        raise SqueaklabError(f"{name('scheduler')} {address!r}: not a scheduler address; give "
+                             "[tcp://]HOST:PORT, e.g. tcp://10.0.0.5:8786")
+    return address
+
+
+def stop_workers(pool: concurrent.futures.ProcessPoolExecutor) -> None:
+    """End the pool's worker processes now (an interrupted sweep must not wait for the cases
+    in flight: their rows would be lost anyway, and they are computed again on resume)."""
+    terminate = getattr(pool, "terminate_workers", None)          # Python 3.14 and later
+    if terminate is not None:
+        terminate()
+    else:   # no public way before 3.14: the pool keeps its processes in _processes
+        for process in list((getattr(pool, "_processes", None) or {}).values()):
+            process.terminate()
+    pool.shutdown(wait=False, cancel_futures=True)
 
 
 class InlineExecutor(concurrent.futures.Executor):
@@ -34,7 +56,7 @@ class InlineExecutor(concurrent.futures.Executor):
 
     def submit(self, fn, /, *args, **kwargs):
         if not self._ready:
-            init_worker()
+            init_worker(in_own_process=False)
             self._ready = True
         future = concurrent.futures.Future()
         try:
@@ -60,6 +82,7 @@ def _dask_client(workers: int, scheduler: str | None):
                              "\"squeaklab[dask]\"") from None
     address = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")
     if address:
+        check_scheduler_address(address)
         try:
             return Client(address, timeout=SCHEDULER_TIMEOUT_S, set_as_default=False), None
         except (OSError, TimeoutError, ValueError) as exc:
@@ -79,6 +102,8 @@ def open_executor(kind: str = "process", workers: int | None = None, scheduler: 
         raise SqueaklabError(f"{name('workers')} = {workers!r}: must be a whole number in [1, 4096]")
     if scheduler is not None and kind != "dask":
         raise SqueaklabError(f"{name('scheduler')}: only with the dask executor")
+    if scheduler is not None:
+        check_scheduler_address(scheduler)
     workers = workers or default_workers()
     if kind == "serial":
         yield InlineExecutor(), {"executor": "serial", "workers": 1}
@@ -89,13 +114,13 @@ def open_executor(kind: str = "process", workers: int | None = None, scheduler: 
         try:
             yield pool, {"executor": "process", "workers": workers}
         except BaseException:
-            pool.shutdown(wait=False, cancel_futures=True)
+            stop_workers(pool)
             raise
         pool.shutdown(wait=True)
         return
     client, cluster = _dask_client(workers, scheduler)
     try:
-        client.run(init_worker)
+        client.run(init_worker, False)     # dask runs it off the main thread: no signals
         yield client.get_executor(pure=False), {"executor": "dask", "workers": len(client.nthreads()),
                                                 "scheduler": client.scheduler.address}
     finally:

@@ -33,6 +33,7 @@ from .worker import run_case
 DEFAULT_FRICTION_SEARCH = (0.02, 0.6)
 DEFAULT_FRICTION_TOLERANCE = 0.01
 METHODS = ("linear", "time")
+HEARTBEAT_S = 2.0          # progress is reported at least this often while cases run
 # summary.csv of a critical-friction sweep: one row per design, after the swept keys
 CRITICAL_COLUMNS = ("method", "critical_friction", "status", "bracket_low", "bracket_high", "tolerance",
                     "dynamic_ratio", "evaluations", "onset_time_s", "onset_frequency_Hz",
@@ -113,7 +114,10 @@ def run_cases(executor, cases: list[Case], store: SweepStore, window: int, keep_
         submit_next()
     computed = 0
     while in_flight:
-        finished, _ = concurrent.futures.wait(in_flight, return_when=concurrent.futures.FIRST_COMPLETED)
+        finished, _ = concurrent.futures.wait(in_flight, timeout=HEARTBEAT_S,
+                                              return_when=concurrent.futures.FIRST_COMPLETED)
+        if not finished and progress is not None:      # long cases: say that they run
+            progress(total_done + computed, total, f"{len(in_flight)} case(s) running")
         for future in finished:
             case = in_flight.pop(future)
             try:

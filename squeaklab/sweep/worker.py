@@ -15,9 +15,28 @@ RESULT_COLUMNS = (*SqueakRow.field_names(), *DesignMetrics.field_names(), *RUN_C
 THREAD_VARIABLES = ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 
-def init_worker() -> None:
-    """Once per worker process: one thread each (the workers are the parallelism), and the
-    compile cache loaded by a 1 ms run, so no case pays for it."""
+def _die_with_the_parent() -> None:
+    """A worker process ends when the sweep that started it does, however it ends (kill -9
+    included: Linux sends us SIGTERM then), and leaves Ctrl-C to it."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGTERM)          # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):          # not Linux: workers end when their pipe closes
+        pass
+    if os.getppid() == 1:                      # the parent died before we got here
+        os._exit(0)
+
+
+def init_worker(in_own_process: bool = True) -> None:
+    """Once per worker process: one thread each (the workers are the parallelism), the compile
+    cache loaded by a 1 ms run, so no case pays for it; a pool worker also dies with its parent."""
+    if in_own_process:
+        _die_with_the_parent()
     for variable in THREAD_VARIABLES:
         os.environ.setdefault(variable, "1")
     import squeaklab
