@@ -67,16 +67,20 @@ def _run(sos, x2, zi_scaled):
     return y
 
 
-def sosfiltfilt(sos: np.ndarray, x, padlen: int) -> np.ndarray:
+def sosfiltfilt(sos: np.ndarray, x, padlen: int, anchor_samples: int = 1) -> np.ndarray:
     """Forward-backward filtering along axis 0 of (N,) or (N, K), padded by an odd extension
-    of ``padlen`` samples at both ends, each pass started at steady state."""
+    of ``padlen`` samples at both ends, each pass started at steady state. The extension is
+    about the mean of the first (last) ``anchor_samples`` samples: 1 is the end sample
+    itself; a low-pass of a vibrating signal wants more, or the vibration's phase at the end
+    becomes a step that the filter spreads over a period."""
     x = np.asarray(x, dtype=float)
     x2 = x[:, None] if x.ndim == 1 else x
     n = x2.shape[0]
     padlen = max(0, min(padlen, n - 1))
     if padlen:
-        left = 2.0 * x2[0] - x2[padlen:0:-1]
-        right = 2.0 * x2[-1] - x2[-2:-padlen - 2:-1]
+        m = max(1, min(anchor_samples, n))
+        left = 2.0 * x2[:m].mean(axis=0) - x2[padlen:0:-1]
+        right = 2.0 * x2[-m:].mean(axis=0) - x2[-2:-padlen - 2:-1]
         x2 = np.concatenate([left, x2, right])
     zi = sosfilt_zi(sos)[:, :, None]
     forward = _run(sos, np.ascontiguousarray(x2), zi * x2[0])
@@ -86,11 +90,14 @@ def sosfiltfilt(sos: np.ndarray, x, padlen: int) -> np.ndarray:
 
 
 def butterworth(x, fs: float, cutoff_Hz: float, btype: str, order: int = 4,
-                pad_periods: float = 3.0) -> np.ndarray:
+                pad_periods: float = 3.0, anchor_periods: float = 0.0) -> np.ndarray:
     """Zero-phase Butterworth filtering along axis 0, padded by ``pad_periods`` cutoff
     periods (the default few dozen samples leave an edge transient that takes tens of ms
-    to decay at 150 Hz)."""
-    return sosfiltfilt(butter_sos(order, cutoff_Hz, fs, btype), x, int(pad_periods * fs / cutoff_Hz))
+    to decay at 150 Hz), the padding anchored on the mean of ``anchor_periods`` (see
+    ``sosfiltfilt``; 0: the end samples)."""
+    period = fs / cutoff_Hz
+    return sosfiltfilt(butter_sos(order, cutoff_Hz, fs, btype), x, int(pad_periods * period),
+                       int(anchor_periods * period))
 
 
 def running_min_max(x, size: int) -> tuple[np.ndarray, np.ndarray]:

@@ -49,10 +49,12 @@ def sliding_distance(time_s, sliding_velocity_m_s) -> np.ndarray:
 
 def gait_scale_normal(contact_normal, fs: float, cutoff_Hz: float) -> np.ndarray:
     """The contact normal low-passed at ``cutoff_Hz`` (zero-phase 4th-order Butterworth) and
-    renormalised: the gait-scale path, without the vibration."""
+    renormalised: the gait-scale path, without the vibration. The padding is anchored on the
+    mean over one cutoff period at each end, so the path does not start with a jump made of
+    the vibration's phase there."""
     from .filters import butterworth
 
-    return unit(butterworth(contact_normal, fs, cutoff_Hz, "lowpass"))
+    return unit(butterworth(contact_normal, fs, cutoff_Hz, "lowpass", anchor_periods=1.0))
 
 
 def vibration_amplitude(position_m, fs: float) -> dict:

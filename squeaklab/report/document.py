@@ -15,6 +15,7 @@ from pathlib import Path
 _PREFIXES = ((1e12, "T"), (1e9, "G"), (1e6, "M"), (1e3, "k"), (1.0, ""), (1e-3, "m"),
              (1e-6, "µ"), (1e-9, "n"))
 _NO_PREFIX = {"", "%", "°", "dB", "1/s", "1", "N m", "J"}
+_CLOSED_UP = {"°"}       # written against the number: 6.02°, not 6.02 °
 ZERO_BELOW = 1e-12      # in SI units: nothing squeaklab reports is meaningful below a picometre
 
 
@@ -43,7 +44,7 @@ def si(value, unit: str = "", digits: int = 3) -> str:
     if abs(value) < ZERO_BELOW:            # round-off of an exact zero (a path of a fixed load)
         value = 0.0
     if value == 0 or unit in _NO_PREFIX:
-        return f"{_fixed(value, digits)} {unit}".rstrip()
+        return f"{_fixed(value, digits)}{'' if unit in _CLOSED_UP else ' '}{unit}".rstrip()
     magnitude = abs(value)
     index = next((i for i, (scale, _) in enumerate(_PREFIXES) if magnitude >= scale), len(_PREFIXES) - 1)
     scale, prefix = _PREFIXES[index]
@@ -58,6 +59,8 @@ def si_range(low, high, unit: str, digits: int = 3) -> str:
     """'1.62–2.96 kHz': both ends with the prefix of the larger."""
     if low is None or high is None or not (math.isfinite(low) and math.isfinite(high)):
         return "—"
+    if unit in _CLOSED_UP:
+        return f"{_fixed(low, digits)}–{_fixed(high, digits)}{unit}"
     largest = si(max(abs(low), abs(high)), unit, digits)
     suffix = largest.split(" ", 1)[1]
     scale = next(s for s, p in _PREFIXES if f"{p}{unit}" == suffix) if suffix != unit else 1.0

@@ -47,10 +47,16 @@ def _strided(points, limit: int = MAX_PATH_POINTS):
     return points[::step]
 
 
-def _settling(ax, a, label=True):
+def _settling(ax, a, label=True) -> bool:
+    """Shade the settling of a centre start and mark where the settled contact begins (a few
+    ms of a gait cycle: the line keeps it visible); False when the run starts settled."""
     t0, ts = float(a.run.time_s[0]), a.vibration.start_s
-    if ts > t0:
-        ax.axvspan(t0, ts, label="settling (excluded)" if label else None, **SETTLING)
+    if ts <= t0:
+        return False
+    ax.axvspan(t0, ts, **SETTLING)
+    ax.axvline(ts, color="0.45", ls="--", lw=0.8,
+               label=f"settled from {si(ts, 's')} (before it: excluded)" if label else None)
+    return True
 
 
 def _limits(ax, *arrays, pad=0.06, floor=None):
@@ -280,13 +286,16 @@ def contact_paths(a):
     s = a.path_series
     fig, ax = subplots(1, 3, figsize=(15, 5.4))
     # A load fixed in the cup frame (a hip simulator) puts the ideal joint's contact on one point.
-    ideal_label = ("ideal joint (along the load)" if np.ptp(s.ideal[:, :2], axis=0).max() * MM > 0.01
-                   else "ideal joint: one point (the load is fixed in the cup frame)")
+    moves = np.ptp(s.ideal[:, :2], axis=0).max() * MM > 0.01
     for x, data, label, lw in ((ax[0], s.gait_scale, "dynamic model, gait scale (< 50 Hz)", 1.5),
                                (ax[1], _strided(s.contact), "dynamic model, with the vibration", 0.3)):
         x.plot(data[:, 0] * MM, data[:, 1] * MM, lw=lw, color="tab:blue", label=label)
-        x.plot(s.ideal[:, 0] * MM, s.ideal[:, 1] * MM, "--", color="tab:red", lw=2, label=ideal_label)
-        x.plot(*(s.ideal[0, :2] * MM), "r^", ms=8, label="ideal joint at the start")
+        if moves:
+            x.plot(s.ideal[:, 0] * MM, s.ideal[:, 1] * MM, "--", color="tab:red", lw=2,
+                   label="ideal joint (along the load)")
+            x.plot(*(s.ideal[0, :2] * MM), "r^", ms=8, label="ideal joint at the start")
+        else:   # a load fixed in the cup frame (a hip simulator): the ideal contact is one point
+            x.plot(*(s.ideal[0, :2] * MM), "r^", ms=8, label="ideal joint: one point (the load is fixed in the cup frame)")
         _cup_plane(x)
         x.legend(loc="upper left", bbox_to_anchor=(0.0, -0.12), frameon=False)
     ax[0].set_title("On the cup, gait scale")
@@ -307,14 +316,23 @@ def contact_paths(a):
 
 
 def trajectory(a):
+    from matplotlib.collections import LineCollection
+
     r = a.run
     settled = r.position_m[a.settled:] * UM
     p = _strided(settled)
+    t = _strided(r.time_s[a.settled:])
     planes = ((0, 1, "x", "y"), (0, 2, "x", "z"), (1, 2, "y", "z"))
     n_rows = 1 + len(a.at_s)
-    fig, ax = subplots(n_rows, 3, figsize=(12, 3.6 * n_rows), squeeze=False)
+    fig, ax = subplots(n_rows, 3, figsize=(12.6, 3.6 * n_rows), squeeze=False)
+    lines = None
     for col, (i, j, ni, nj) in enumerate(planes):
-        ax[0, col].plot(p[:, i], p[:, j], lw=0.3, color="tab:blue")
+        # coloured by the time in the gait: the path of stance and of swing tell apart
+        segments = np.stack([p[:-1][:, [i, j]], p[1:][:, [i, j]]], axis=1)
+        lines = LineCollection(segments, cmap="viridis", linewidths=0.4)
+        lines.set_array(0.5 * (t[:-1] + t[1:]))
+        ax[0, col].add_collection(lines)
+        ax[0, col].autoscale_view()
         ax[0, col].set_title(f"head centre, {ni}–{nj} plane, settled contact")
         for row, at in enumerate(a.at_s, start=1):
             m = np.abs(r.time_s - at) <= 0.001
@@ -323,7 +341,8 @@ def trajectory(a):
         for row in range(n_rows):
             ax[row, col].set_xlabel(f"{ni} (µm)")
             ax[row, col].set_ylabel(f"{nj} (µm)")
-    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.07, top=0.95, hspace=0.42, wspace=0.33)
+    fig.subplots_adjust(left=0.07, right=0.92, bottom=0.07, top=0.95, hspace=0.42, wspace=0.33)
+    _colorbar(fig, lines, ax[0], "time in the gait (s)")
     return fig
 
 
@@ -338,14 +357,19 @@ def stick_slip(a):
     used = len(w.duty) * int(round(w.window_s * a.vibration.sample_rate_Hz))   # whole windows
     speed = np.linalg.norm(r.sliding_velocity_m_s[s:s + used], axis=1)
     edges_t = np.r_[w.start_s, w.start_s[-1] + w.window_s] if w.start_s.size else np.array([0.0, 1.0])
-    edges_v = np.geomspace(1e-7, 1.0, 90)
-    density, _, _ = np.histogram2d(r.time_s[s:s + used], np.clip(speed, 1.01e-7, 0.99),
+    # the speed axis spans the speeds that occur (whole decades), not a fixed 1e-7 to 1 m/s
+    present = speed[speed > 0]
+    low_v = 10.0 ** np.floor(np.log10(max(np.percentile(present, 0.5), 1e-9))) if present.size else 1e-7
+    high_v = 10.0 ** np.ceil(np.log10(max(speed.max(), 10 * low_v))) if present.size else 1.0
+    low_v = min(low_v, 0.1 * w.v0_m_s)
+    edges_v = np.geomspace(low_v, high_v, 90)
+    density, _, _ = np.histogram2d(r.time_s[s:s + used], np.clip(speed, 1.01 * low_v, 0.99 * high_v),
                                    bins=[edges_t, edges_v])
     density /= np.maximum(density.sum(axis=1, keepdims=True), 1)
     mesh = ax[0].pcolormesh(edges_t, edges_v, 100 * density.T, cmap="Greys", rasterized=True, vmin=0)
     log_axis(ax[0])
     ax[0].axhline(w.v0_m_s, color="tab:red", ls="--", lw=1, label=f"v0 = {si(w.v0_m_s, 'm/s')}: stick below")
-    ax[0].plot(w.centre_s, np.maximum(w.mean_speed_m_s, 1e-7), color="tab:blue", lw=1,
+    ax[0].plot(w.centre_s, np.maximum(w.mean_speed_m_s, low_v), color="tab:blue", lw=1,
                label="|mean v_t| per window (gross sliding)")
     ax[0].set_ylabel("sliding speed |v_t| (m/s)")
     ax[0].set_title(f"Stick and slip per {si(w.window_s, 's')} window over the settled contact")
@@ -353,11 +377,14 @@ def stick_slip(a):
     edges = np.r_[w.start_s, w.start_s[-1] + w.window_s]
     ax[1].stairs(100 * w.duty, edges, color="k", lw=1, baseline=None, label="duty cycle")
     for label, colour in STICK_COLOURS.items():      # the class of each window, as a band
-        ax[1].fill_between(edges[:-1], 0, 100, where=w.label == label, step="post", color=colour,
-                           alpha=0.25, lw=0, label=label)
+        if np.any(w.label == label):                 # only the classes that occur
+            ax[1].fill_between(edges[:-1], 0, 100, where=w.label == label, step="post", color=colour,
+                               alpha=0.25, lw=0, label=label)
     ax[1].set_ylim(0, 100)
     ax[1].set_ylabel("stick duty cycle (%)")
-    ax[2].plot(w.centre_s, w.alternation_Hz / 1e3, ".", ms=3, color="k", label="stick episodes per second")
+    ax[2].plot(w.centre_s, w.alternation_Hz / 1e3, ".", ms=3, color="k",
+               label=f"stick episodes per second\n(counted per {si(w.window_s, 's')} window:\n"
+                     f"steps of {si(1 / w.window_s, 'Hz')})")
     tr, v = a.squeak.track, a.squeak.verdict
     ax[2].plot(tr.time_s[v.sounding], tr.f0_Hz[v.sounding] / 1e3, color="tab:orange", lw=1.2, label="squeak f0")
     ax[2].plot(tr.time_s[v.sounding], 2 * tr.f0_Hz[v.sounding] / 1e3, color="tab:orange", lw=0.8, ls="--",
@@ -382,19 +409,25 @@ def penetration(a):
     n = len(a.penetration_harmonics)
     fig, ax = subplots(1 + n, 2, figsize=(12, 3.4 * (1 + n)), squeeze=False)
     _band(ax[0, 0], r.time_s, r.penetration_m * UM, "tab:blue")
-    _settling(ax[0, 0], a)
+    settles = _settling(ax[0, 0], a)
     _limits(ax[0, 0], r.penetration_m[s:] * UM)
     ax[0, 0].set_ylabel("penetration δ (µm)")
-    ax[0, 0].set_title(f"Penetration depth; settling (shaded, to {si(a.vibration.start_s, 's')}) reached "
-                       f"{si(r.penetration_m[:s + 1].min(), 'm')}, off scale")
-    ax[0, 0].legend(loc="lower right")
+    pen = a.penetration
+    deeper = pen.max_during_settling_m > pen.max_m
+    ax[0, 0].set_title("Penetration depth" + (
+        f"; while settling δ reached {si(pen.max_during_settling_m, 'm')}" + (" (off scale)" if deeper else "")
+        if settles else " (the run starts in settled contact)"))
+    if settles:
+        ax[0, 0].legend(loc="lower right")
     _time_axis(ax[0, 0], a)
     _band(ax[0, 1], r.time_s, r.normal_force_N, "tab:brown")
     _settling(ax[0, 1], a, label=False)
     _limits(ax[0, 1], r.normal_force_N[s:], floor=0.0)
     ax[0, 1].set_ylabel("normal force (N)")
-    ax[0, 1].set_title(f"Normal contact force; settling peaked at "
-                       f"{si(a.penetration.max_force_during_settling_N, 'N')}, off scale")
+    harder = pen.max_force_during_settling_N > float(r.normal_force_N[s:].max())
+    ax[0, 1].set_title("Normal contact force" + (
+        f"; while settling it peaked at {si(pen.max_force_during_settling_N, 'N')}" + (" (off scale)" if harder else "")
+        if settles else ""))
     _time_axis(ax[0, 1], a)
     for row, h in enumerate(a.penetration_harmonics, start=1):
         ax[row, 0].plot(h.time_s * 1e3, h.detrended * 1e9, lw=0.8)
@@ -422,21 +455,27 @@ def penetration(a):
 def moments_stress(a):
     r = a.run
     s = a.settled
-    t = r.time_s[s:]
-    lo, hi = a.load_series.moment_envelope
-    plo, phi = a.load_series.pressure_envelope
+    from ..analysis.run_analysis import ENVELOPE_WINDOW_S
+
+    # half a window at each end is the running range's own edge (left out of the numbers too)
+    k = max(1, min(int(ENVELOPE_WINDOW_S * a.vibration.sample_rate_Hz), (r.time_s.size - s) // 4))
+    inner = slice(k, -k)
+    t = r.time_s[s:][inner]
+    lo, hi = (e[inner] for e in a.load_series.moment_envelope)
+    plo, phi = (e[inner] for e in a.load_series.pressure_envelope)
     fig, ax = subplots(3, 1, figsize=(10, 8.4), sharex=True)
     for i, (name, colour) in enumerate(zip("xyz", ("tab:blue", "tab:orange", "tab:green"))):
         tc, low, _ = _envelope(t, lo[:, i])
         _, _, high = _envelope(t, hi[:, i])
         ax[0].fill_between(tc, low, high, color=colour, alpha=0.35, lw=0, label=f"M{name}, 5 ms range")
         ax[0].plot(tc, 0.5 * (low + high), color=colour, lw=0.8)
+    ax[0].plot([], [], color="0.3", lw=0.8, label="line: centre of\neach range")
     ax[0].set_ylabel("moment from the femur (N m)")
     tc, low, _ = _envelope(t, plo)
     _, _, high = _envelope(t, phi)
     ax[1].fill_between(tc, low / 1e6, high / 1e6, color="tab:purple", alpha=0.35, lw=0,
                        label="peak Hertz p₀,\n5 ms range")
-    ax[1].plot(tc, 0.5 * (low + high) / 1e6, color="tab:purple", lw=0.8)
+    ax[1].plot(tc, 0.5 * (low + high) / 1e6, color="tab:purple", lw=0.8, label="centre of the range")
     ax[1].set_ylabel("contact pressure p₀ (MPa)")
     _band(ax[2], t, a.load_series.margin, "tab:gray", label="patch edge\nto the liner rim")
     ax[2].axhline(0, color="tab:red", ls="--", label="edge loading\nbelow 0")
