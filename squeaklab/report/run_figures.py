@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..base.intervals import runs
 from .document import si, si_range
 from .style import figure, log_axis, subplots
 
@@ -126,7 +127,13 @@ def squeak_figure(sq, title: str, run=None):
         keep = v.sounding & (mask if mask is not None else True)
         colour = PHASE_COLOURS[name]
         phase = getattr(s, name)
-        ax_f0.plot(tr.time_s[keep], tr.f0_Hz[keep] / 1e3, ".", ms=4, color=colour, label=f"{name} frames")
+        squeak = keep & v.squeak if v.squeak is not None else keep
+        ax_f0.plot(tr.time_s[squeak], tr.f0_Hz[squeak] / 1e3, ".", ms=4, color=colour,
+                   label=f"{name}, squeak frames" if squeak.any() else None)
+        ringing = keep & ~squeak
+        if ringing.any():        # a tone that friction does not feed: hollow
+            ax_f0.plot(tr.time_s[ringing], tr.f0_Hz[ringing] / 1e3, "o", ms=3, mfc="none", mec=colour, mew=0.6,
+                       label=f"{name}, ringing (not self-excited)")
         if phase.sounds:
             ax_f0.axhline(phase.f0_dominant_Hz / 1e3, color=colour, ls="--", lw=1)
             weights = tr.level[keep] ** 2
@@ -142,12 +149,15 @@ def squeak_figure(sq, title: str, run=None):
         ax_f0.axhline(s.whole.f0_dominant_Hz / 1e3, color="k", ls=":", lw=1.2)
         lines = [f"whole cycle: dominant {si(s.whole.f0_dominant_Hz, 'Hz')}", "   (dotted line)", ""] + lines
     ax_f0.set_ylim(0, 1.15 * top)
-    ax_f0.set_ylabel("squeak f0 (kHz); dashed: dominant")
-    ax_f0.set_title(f"{title}: {'squeaks' if s.squeaks else 'does not squeak'} — sounding "
-                    f"{si(s.whole.sounding_s, 's')}")
+    ax_f0.set_ylabel("f0 (kHz); dashed: dominant")
+    verdict_text = {"squeak": f"squeaks ({s.whole.mechanism})" if s.whole.mechanism else "squeaks",
+                    "ringing": "does not squeak: its tone is ringing, not fed by friction",
+                    "silent": "does not squeak (silent)"}[s.whole.kind]
+    ax_f0.set_title(f"{title}: {verdict_text} — sounding {si(s.whole.sounding_s, 's')}, self-excited "
+                    f"{si(s.whole.squeak_s, 's')}")
     ax_f0.legend(loc="lower left", markerscale=2)
     ax_f0.tick_params(labelbottom=False)
-    ax_hist.set_xlabel("share of the squeak energy")
+    ax_hist.set_xlabel("share of the tone's energy")
     ax_hist.set_title("f0 distribution (energy-weighted)")
     ax_hist.tick_params(labelleft=False)
     ax_note = fig.add_subplot(grid[1:, 1])
@@ -161,7 +171,8 @@ def squeak_figure(sq, title: str, run=None):
         ax_level.axhline(20 * np.log10(threshold), color="tab:red", ls="--", lw=1,
                          label=f"voicing level {threshold:g} {s.unit}")
     ax_level.set_ylabel(f"level (dB re 1 {s.unit})")
-    ax_level.legend(loc="lower left")
+    above = {"loc": "lower right", "bbox_to_anchor": (1.0, 1.0), "ncol": 2, "frameon": False, "borderaxespad": 0.2}
+    ax_level.legend(**above)          # above the axes: never over the curve
     last = ax_level
     if has_gait:
         ax_load = fig.add_subplot(grid[2, 0], sharex=ax_f0)
@@ -171,36 +182,52 @@ def squeak_figure(sq, title: str, run=None):
                      label="|load|")
         ax_load.axhline(s.stance_threshold_N / 1e3, color="tab:brown", ls=":", lw=1, label="stance threshold")
         ax_load.set_ylabel("load (kN)")
-        ax_load.legend(loc="upper right")
+        ax_load.legend(**above)
         last = ax_load
     for ax in [ax_f0, ax_level] + ([last] if has_gait else []):
         for a0, a1 in (spans(tr.time_s, sq.stance) if sq.stance is not None else []):
             ax.axvspan(a0 - 0.5 * tr.hop_s, a1 - 0.5 * tr.hop_s, color=PHASE_COLOURS["stance"], alpha=0.06, lw=0)
-    last.set_xlabel("time (s); stance shaded")
+    last.set_xlabel("time (s); stance shaded" if sq.stance is not None else "time (s)")
     ax_f0.set_xlim(float(tr.time_s[0]), float(tr.time_s[-1]))
-    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.07, top=0.95, hspace=0.12, wspace=0.05)
+    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.07, top=0.95, hspace=0.3, wspace=0.05)
     return fig
 
 
 def spectrogram_f0(spec, track, verdict, title: str, unit: str):
-    """Spectrogram with the f0 track and two harmonics drawn over it, and the squeak intervals."""
-    import matplotlib.patheffects as pe
-
+    """Spectrogram with the f0 track and two harmonics marked on it (sparse hollow markers, so
+    the partials stay visible), and the sounding and squeak intervals; the frequency axis
+    reaches a little above 3 f0 (the whole band is in the per-axis spectrograms)."""
     fig, ax = subplots(figsize=(11, 5))
     mesh = ax.pcolormesh(spec.time_s, spec.frequency_Hz / 1e3, spec.power_dB, shading="auto",
                          cmap="magma", rasterized=True)
-    outline = [pe.Stroke(linewidth=2.6, foreground="black"), pe.Normal()]
-    for k, style in ((1, "-"), (2, "--"), (3, ":")):
-        ax.plot(track.time_s, k * track.f0_Hz / 1e3, style, color="white", lw=1.3 if k == 1 else 1.0,
-                path_effects=outline, label="f0 track" if k == 1 else f"{k} × f0")
+    voiced = np.flatnonzero(np.isfinite(track.f0_Hz))
+    every = voiced[:: max(1, voiced.size // 70)]
+    from matplotlib.lines import Line2D
+
+    handles = []
+    for k, marker in ((1, "o"), (2, "^"), (3, "s")):
+        ax.plot(track.time_s[every], k * track.f0_Hz[every] / 1e3, marker, mfc="none", mec="white", ms=4,
+                mew=0.9, ls="none")
+        handles.append(Line2D([], [], marker=marker, mfc="none", mec="k", ls="none",   # visible on white
+                              label="f0 track" if k == 1 else f"{k} × f0"))
     for i, (a0, a1) in enumerate(verdict.intervals_s):
         ax.axvspan(a0, a1, ymin=0.975, ymax=1.0, color="lime", label="sounds" if i == 0 else None)
-    ax.set_ylim(0, spec.frequency_Hz[-1] / 1e3)
+    if verdict.squeak is not None and np.any(verdict.sounding != verdict.squeak):
+        # only part of the tone is a squeak: mark that part beneath the sounding band
+        squeak_runs = [(s0, e0) for s0, e0, on in runs(verdict.squeak) if on]
+        for i, (s0, e0) in enumerate(squeak_runs):
+            ax.axvspan(track.time_s[s0], track.time_s[e0 - 1], ymin=0.95, ymax=0.975, color="red",
+                       label="self-excited (a squeak)" if i == 0 else None)
+    top = spec.frequency_Hz[-1] / 1e3
+    if voiced.size:
+        top = min(top, max(5.0, np.ceil(1.2 * 3 * np.percentile(track.f0_Hz[voiced], 95) / 1e3)))
+    ax.set_ylim(0, top)
     ax.set_xlim(spec.time_s[0], spec.time_s[-1])
     ax.set_xlabel("time (s)")
     ax.set_ylabel("frequency (kHz)")
     ax.grid(False)
-    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.01), ncol=5, frameon=False, borderaxespad=0.0)
+    ax.legend(handles=handles + ax.get_legend_handles_labels()[0], loc="lower left", bbox_to_anchor=(0.0, 1.01),
+              ncol=6, frameon=False, borderaxespad=0.0)
     ax.set_title(f"{title} — Hann {1e3 * spec.window_s:.0f} ms, Δf = {spec.resolution_Hz:.0f} Hz, "
                  f"{100 * spec.overlap:.0f} % overlap, {spec.dynamic_range_dB:.0f} dB range", pad=22)
     fig.subplots_adjust(left=0.06, right=0.89, bottom=0.1, top=0.86)
@@ -495,7 +522,5 @@ def moments_stress(a):
 
 
 def spans(t, mask):
-    from ..base.intervals import runs
-
     step = t[1] - t[0] if t.size > 1 else 0.0
     return [(t[s], t[e - 1] + step) for s, e, on in runs(mask) if on]
