@@ -276,8 +276,8 @@ def test_figures_are_drawn_when_no_design_squeaks_or_a_case_failed(tmp_path):
 def test_axes_show_readable_units():
     from squeaklab.report.sweep_figures import axis_scale
 
-    assert axis_scale("implant.head_radius_m") == (1e3, "implant.head_radius_m (mm)")
-    assert axis_scale("implant.radial_clearance_m") == (1e6, "implant.radial_clearance_m (µm)")
+    assert axis_scale("implant.head_radius_m") == (2e3, "head diameter 2R_b (mm)")
+    assert axis_scale("implant.radial_clearance_m") == (1e6, "implant.radial_clearance (µm)")
     assert axis_scale("f0_stance_Hz") == (1e-3, "f0_stance (kHz)")
     assert axis_scale("peak_pressure_Pa") == (1e-6, "peak_pressure (MPa)")
     assert axis_scale("friction.static") == (1.0, "friction.static")

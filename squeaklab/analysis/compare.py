@@ -29,6 +29,7 @@ class F0Set:
     squeaks: bool
     note: str = ""
     summary: object = None            # the SqueakSummary behind it (per-phase numbers)
+    stance: np.ndarray | None = None  # per value: in stance (a run), or None (a recording)
 
     @property
     def median_Hz(self) -> float:
@@ -38,7 +39,7 @@ class F0Set:
 def _sounding(sq, label: str, kind: str, note: str = "") -> F0Set:
     keep = sq.verdict.sounding
     return F0Set(label, kind, sq.track.time_s[keep], sq.track.f0_Hz[keep], sq.summary.squeaks, note,
-                 sq.summary)
+                 sq.summary, None if sq.stance is None else sq.stance[keep])
 
 
 def f0_of_run(run, label: str) -> F0Set:

@@ -71,6 +71,10 @@ class SqueakRow(Section):
     sounding_swing_s: float | None
     f0_p5_Hz: float
     f0_p95_Hz: float
+    f0_p5_stance_Hz: float | None
+    f0_p95_stance_Hz: float | None
+    f0_p5_swing_Hz: float | None
+    f0_p95_swing_Hz: float | None
 
 
 @dataclass(frozen=True)
@@ -102,7 +106,9 @@ class SqueakSummary:
             f0_dominant_Hz=w.f0_dominant_Hz, f0_dominant_stance_Hz=of(stance, "f0_dominant_Hz"),
             f0_dominant_swing_Hz=of(swing, "f0_dominant_Hz"), sounding_s=w.sounding_s,
             sounding_stance_s=of(stance, "sounding_s"), sounding_swing_s=of(swing, "sounding_s"),
-            f0_p5_Hz=w.f0_p5_Hz, f0_p95_Hz=w.f0_p95_Hz)
+            f0_p5_Hz=w.f0_p5_Hz, f0_p95_Hz=w.f0_p95_Hz,
+            f0_p5_stance_Hz=of(stance, "f0_p5_Hz"), f0_p95_stance_Hz=of(stance, "f0_p95_Hz"),
+            f0_p5_swing_Hz=of(swing, "f0_p5_Hz"), f0_p95_swing_Hz=of(swing, "f0_p95_Hz"))
 
     def as_dict(self) -> dict:
         return {"squeaks": self.squeaks, "unit": self.unit, "intervals_s": [list(i) for i in self.intervals_s],

@@ -11,7 +11,8 @@ from ..analysis.literature import MEASURED_SQUEAKS
 from ..base import files
 from ..base.errors import SqueaklabError, name
 from .document import si, si_range
-from .style import colormap, log_axis, subplots, write_png
+from .style import colormap, log_axis, write_png
+from .style import figure as figure_
 
 
 def sentences(table: dict) -> list[str]:
@@ -53,16 +54,39 @@ def sentences(table: dict) -> list[str]:
 SETTING_COLOURS = {"in vivo": "tab:green", "hip simulator": "tab:orange", "model": "tab:gray"}
 
 
+def _violin(ax, values, y: float, colour, alpha: float) -> None:
+    parts = ax.violinplot([values], positions=[y], orientation="horizontal", widths=0.8, showmedians=True)
+    for body in parts["bodies"]:
+        body.set_facecolor(colour)
+        body.set_edgecolor(colour)
+        body.set_alpha(alpha)
+    for key in ("cbars", "cmins", "cmaxes", "cmedians"):
+        parts[key].set_color(colour)
+
+
+def _rows(s: F0Set) -> list[tuple[str, np.ndarray, float]]:
+    """A run's f0 per gait phase (its squeak is bimodal); a recording's as a whole."""
+    if s.stance is None:
+        return [("", s.f0_Hz, 0.6)]
+    return [(f", {name}", s.f0_Hz[mask], alpha) for name, mask, alpha in
+            (("stance", s.stance, 0.7), ("swing", ~s.stance, 0.35))]
+
+
 def figure(sets: list[F0Set], table: dict):
     """Published values (bars, single values as diamonds, coloured by setting) beside the f0
-    distribution of each run and recording (one colour each, the same in both panels)."""
+    distribution of each run per gait phase and of each recording (one colour each, the same
+    in every panel); the f0 tracks of runs (over the gait) and of recordings (over the
+    recording) on their own time axes."""
     from matplotlib.lines import Line2D
 
     colours = colormap("tab10")
     palette = [colours(i) for i in (0, 3, 4, 5, 6, 8, 9)]      # none of the settings' hues
     own = {s.label: palette[i % len(palette)] for i, s in enumerate(sets)}
-    fig, (ax, tracks) = subplots(1, 2, figsize=(15, 0.42 * (len(MEASURED_SQUEAKS) + len(sets)) + 3),
-                                 gridspec_kw={"width_ratios": [2.2, 1.5]}, layout="constrained")
+    kinds = [k for k in ("run", "recording") if any(s.kind == k for s in sets)]
+    n_rows = len(MEASURED_SQUEAKS) + sum(len(_rows(s)) for s in sets)
+    fig = figure_(figsize=(15, 0.42 * n_rows + 3), layout="constrained")
+    grid = fig.add_gridspec(len(kinds), 2, width_ratios=[2.2, 1.5])
+    ax = fig.add_subplot(grid[:, 0])
     labels = []
     y = 0
     for m in MEASURED_SQUEAKS:
@@ -74,34 +98,31 @@ def figure(sets: list[F0Set], table: dict):
         labels.append(f"{m.setting}: {m.condition}" + (f" ({m.head_diameter_mm:g} mm)" if m.head_diameter_mm else ""))
         y += 1
     for s in sets:
-        colour = own[s.label]
-        if s.f0_Hz.size:
-            parts = ax.violinplot([s.f0_Hz], positions=[y], orientation="horizontal", widths=0.8,
-                                  showmedians=True)
-            for body in parts["bodies"]:
-                body.set_facecolor(colour)
-                body.set_edgecolor(colour)
-                body.set_alpha(0.6)
-            for key in ("cbars", "cmins", "cmaxes", "cmedians"):
-                parts[key].set_color(colour)
-            tracks.plot(s.time_s, s.f0_Hz / 1e3, ".", ms=2.5, color=colour, label=s.label)
-        labels.append(f"{s.kind}: {s.label}" + ("" if s.f0_Hz.size else " (no squeak)"))
-        y += 1
+        for suffix, values, alpha in _rows(s):
+            if values.size:
+                _violin(ax, values, y, own[s.label], alpha)
+            note = " (no tone)" if not values.size else " (ringing, not a squeak)" if not s.squeaks else ""
+            labels.append(f"{s.kind}: {s.label}{suffix}{note}")
+            y += 1
     ax.set_yticks(range(len(labels)), labels)
     log_axis(ax, "x")
     ax.set_xlim(*RANGE_HZ)
     ax.set_xlabel("squeak fundamental frequency (Hz)")
-    ax.set_title("Published ranges and values against predicted and recorded f0 (sounding frames)")
+    ax.set_title("Published ranges and values against predicted (per gait phase) and recorded f0")
     ax.invert_yaxis()
     ax.legend(handles=[Line2D([], [], color=c, lw=6, label=k) for k, c in SETTING_COLOURS.items()]
               + [Line2D([], [], color="k", marker="D", lw=0, label="single published value")],
               loc="lower left", bbox_to_anchor=(0.0, 1.06), ncol=4, frameon=False, borderaxespad=0.0)
-    tracks.set_xlabel("time (s)")
-    tracks.set_ylabel("f0 (kHz)")
-    tracks.set_ylim(bottom=0)
-    tracks.set_title("f0 over time (sounding frames)")
-    if any(s.f0_Hz.size for s in sets):
-        tracks.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, markerscale=4)
+    for row, kind in enumerate(kinds):
+        tracks = fig.add_subplot(grid[row, 1])
+        for s in (s for s in sets if s.kind == kind and s.f0_Hz.size):
+            tracks.plot(s.time_s, s.f0_Hz / 1e3, ".", ms=2.5, color=own[s.label], label=s.label)
+        tracks.set_xlabel("time in the gait cycle (s)" if kind == "run" else "time in the recording (s)")
+        tracks.set_ylabel("f0 (kHz)")
+        tracks.set_ylim(bottom=0)
+        tracks.set_title(f"f0 over time, {kind}s (sounding frames)")
+        if tracks.lines:
+            tracks.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, markerscale=4)
     return fig
 
 

@@ -30,7 +30,6 @@ def stability_figure(m, critical=None, run_track=None):
                label="most unstable oscillatory mode")
     ax[0].axhline(0.0, color="tab:red", lw=0.8, ls="--")
     ax[0].set_ylabel("growth rate (1/ms)")
-    ax[0].legend(loc="center right")
     s = m.settings
     friction = s["friction"]
     crit = ""
@@ -48,10 +47,26 @@ def stability_figure(m, critical=None, run_track=None):
     if run_track is not None:
         rt, rf = run_track
         ax[1].plot(rt, np.asarray(rf) / 1e3, ".", ms=3, color="tab:orange", label="run: squeak f0")
+    onset = critical is not None and critical.value is not None and critical.at_time_s is not None
+    if onset:                 # where (and at what pitch) the gait first self-excites at the onset friction
+        for axis in ax:
+            axis.axvline(critical.at_time_s, color="tab:red", ls=":", lw=1.2,
+                         label=f"onset at c_f {critical.value:.3g}: t = {critical.at_time_s:.3f} s" if axis is ax[0] else None)
+        if critical.frequency_Hz is not None:
+            ax[1].plot(critical.at_time_s, critical.frequency_Hz / 1e3, "*", color="tab:red", ms=12,
+                       label=f"onset mode, {si(critical.frequency_Hz, 'Hz')}")
     ax[1].set_ylabel("frequency (kHz)")
-    top = np.nanmax(np.r_[m.pendulum_frequency_Hz, frequency, 1.0]) / 1e3
-    ax[1].set_ylim(0, 1.25 * top)
-    ax[1].legend(loc="upper right", ncol=3)
+    shown = np.r_[m.pendulum_frequency_Hz, frequency, [critical.frequency_Hz or 0.0] if onset else [], 1.0]
+    top = np.nanmax(shown) / 1e3
+    ax[1].set_ylim(0, 1.45 * top)     # room for the legend above the curves
+    in_contact = np.isfinite(m.growth_rate_1_s)
+    tangential = float(np.mean(m.motion[in_contact] == "tangential")) if in_contact.any() else 1.0
+    if tangential < 0.5:      # heavy support damping: the tangential modes do not oscillate
+        ax[1].text(0.01, 0.04, f"the tangential modes are over-damped (real eigenvalues) at "
+                   f"{100 * (1 - tangential):.0f} % of the instants: no oscillatory tangential mode to draw there",
+                   transform=ax[1].transAxes, fontsize=8, color="0.3")
+    ax[0].legend(loc="lower right")
+    ax[1].legend(loc="upper right", ncol=2)
     ax[2].plot(t, m.normal_force_N / 1e3, color="tab:brown", lw=1.2)
     ax[2].set_ylabel("normal force (kN)", color="tab:brown")
     ax[2].set_ylim(bottom=0)

@@ -39,8 +39,11 @@ def axis_scale(key: str) -> tuple[float, str]:
     (lengths in mm, clearance and penetration in µm, f0 in kHz, pressure in MPa)."""
     from ..inputs.config import FIELDS
 
+    if key == HEAD_RADIUS:                       # users speak of head diameters
+        return 2e3, "head diameter 2R_b (mm)"
     if key in FIELDS:
-        name, unit = key, FIELDS[key].unit
+        unit = FIELDS[key].unit
+        name = key[: -len(f"_{unit}")] if unit and key.endswith(f"_{unit}") else key   # the unit once
     else:
         suffix, unit = next(((s, u) for s, u in COLUMN_UNITS if key.endswith(s)), ("", ""))
         name = key[: -len(suffix)] if suffix else key
@@ -55,7 +58,9 @@ def axis_scale(key: str) -> tuple[float, str]:
 
 
 def head_size_law(rows: list[dict], keys: list[str], fits: list[dict]):
-    """The squeak f0 against the head radius, with the fitted power laws (``analysis.fits``)."""
+    """The squeak f0 against the head diameter (data: markers with the 5-95 % spread of each
+    phase's frames), with the fitted power laws as lines (``analysis.fits``; the exponent of
+    D is that of R)."""
     from matplotlib.lines import Line2D
     from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter, NullLocator
 
@@ -66,15 +71,26 @@ def head_size_law(rows: list[dict], keys: list[str], fits: list[dict]):
     ax = fig.add_subplot()
     handles, unfitted = [], []
     markers = "osD^v<>"
+    spread = {"stance": ("f0_p5_stance_Hz", "f0_p95_stance_Hz"), "swing": ("f0_p5_swing_Hz", "f0_p95_swing_Hz")}
     for g, (label, members) in enumerate(groups.items()):
         radius = np.array([as_float(r[HEAD_RADIUS]) for r in members])
         order = np.argsort(radius)
+        diameter_mm = 2e3 * radius[order]
         suffix = "" if len(groups) == 1 else ", " + ", ".join(f"{k.split('.')[-1]} = {v}" for k, v in label)
         marker = markers[g % len(markers)]
         for phase, column in PHASE_COLUMNS:
             colour = PHASE_COLOURS[phase]
-            f0 = np.array([as_float(r.get(column)) for r in members])
-            ax.plot(1e3 * radius[order], f0[order] / 1e3, marker, color=colour, ms=6)
+            f0 = np.array([as_float(r.get(column)) for r in members])[order] / 1e3
+            if phase in spread:           # data: the median with the 5-95 % spread of the phase's frames
+                low, high = (np.array([as_float(r.get(c)) for r in members])[order] / 1e3 for c in spread[phase])
+                ax.errorbar(diameter_mm, f0, yerr=[np.clip(f0 - low, 0, None), np.clip(high - f0, 0, None)],
+                            fmt=marker, color=colour, ms=6, capsize=3, lw=0.9)
+                data_label = f"{phase}{suffix}: median f0, bar 5–95 % of its frames"
+            else:
+                ax.plot(diameter_mm, f0, marker, color=colour, ms=6, mfc="none")
+                data_label = f"{phase}{suffix}: energy-weighted f0"
+            handles.append(Line2D([], [], color=colour, marker=marker, ls="none",
+                                  mfc="none" if phase not in spread else colour, label=data_label))
             fit = next((f for f in fits if f["phase"] == phase and f["group"] == dict(label)), None)
             if fit is None:
                 if np.isfinite(f0).any():
@@ -82,35 +98,35 @@ def head_size_law(rows: list[dict], keys: list[str], fits: list[dict]):
                 continue
             grid = np.geomspace(radius.min(), radius.max(), 50)
             lo, hi = fit["exponent_ci95"]
-            ax.plot(1e3 * grid, fit["prefactor"] * grid ** fit["exponent"] / 1e3, "-", color=colour, lw=1.2)
-            handles.append(Line2D([], [], color=colour, marker=marker, label=(
-                f"{phase}{suffix}: f ∝ R^{fit['exponent']:.2f} (95 %: {lo:.2f} to {hi:.2f})")))
+            ax.plot(2e3 * grid, fit["prefactor"] * grid ** fit["exponent"] / 1e3, "-", color=colour, lw=1.2, alpha=0.8)
+            handles.append(Line2D([], [], color=colour, lw=1.2, label=(
+                f"   fit: f ∝ D^{fit['exponent']:.2f} (95 %: {lo:.2f} to {hi:.2f})")))
     if unfitted:
         handles.append(Line2D([], [], ls="none", label="markers without a line: fewer than 3 head sizes "
                               "squeak in that phase, no power law fitted"))
-    plotted = np.concatenate([np.asarray(line.get_ydata(), dtype=float) for line in ax.lines])
+    plotted = np.concatenate([np.asarray(line.get_ydata(), dtype=float) for line in ax.lines] or [np.zeros(0)])
     ax.set_xscale("log")
     ax.set_yscale("log")
     if not np.any(np.isfinite(plotted) & (plotted > 0)):
         ax.set_ylim(0.5, 5.0)                   # nothing squeaked: an empty but labelled axis
     # Ticks at the swept head sizes and at 1-1.2-1.5-2-2.5-3 kHz steps: a sweep never spans a decade.
-    radii_mm = sorted({1e3 * as_float(r[HEAD_RADIUS]) for r in rows if math.isfinite(as_float(r[HEAD_RADIUS]))})
-    ax.set_xticks(radii_mm[:: max(1, math.ceil(len(radii_mm) / 12))])
+    sizes_mm = sorted({2e3 * as_float(r[HEAD_RADIUS]) for r in rows if math.isfinite(as_float(r[HEAD_RADIUS]))})
+    ax.set_xticks(sizes_mm[:: max(1, math.ceil(len(sizes_mm) / 12))])
     ax.yaxis.set_major_locator(LogLocator(subs=(1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0)))
     for axis in (ax.xaxis, ax.yaxis):
         axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:.4g}"))
         axis.set_minor_locator(NullLocator())
         axis.set_minor_formatter(NullFormatter())
-    ax.set_xlabel("head radius R_b (mm), log scale")
+    ax.set_xlabel("head diameter 2R_b (mm), log scale")
     ax.set_ylabel("squeak f0 (kHz), log scale")
     ax.set_title("Squeak pitch against head size\n"
                  "stance and swing: median f0 in each phase; dominant: energy-weighted f0", fontsize=10)
     ax.grid(True, which="major", alpha=0.3)
     # The legend goes under the axes, and the figure grows by its height, so it never covers data.
-    columns = 1 if len(handles) <= 5 else 2
+    columns = 3 if len(groups) == 1 else 2         # one design family: a column per phase (data, fit)
     legend_in = 0.2 * math.ceil(len(handles) / columns)
     height_in = 4.6 + legend_in
-    fig.set_size_inches(7.5 if columns == 1 else 11.0, height_in)
+    fig.set_size_inches(11.0, height_in)
     if handles:
         fig.legend(handles=handles, loc="lower center", bbox_to_anchor=(0.5, 0.01), frameon=False, fontsize=8,
                    ncol=columns)
