@@ -31,7 +31,7 @@ FLAGS = {"path": "--out", "overwrite=True": "--overwrite", "source": "--config",
          "target_friction": "--calibrate-damping", "params": "--param", "spec": "--spec",
          "yes=True": "--yes", "executor": "--executor", "workers": "--workers", "scheduler": "--scheduler",
          "out": "--out", "critical_friction": "--critical-friction", "friction_range": "--friction-range",
-         "tolerance": "--tolerance", "critical_method": "--critical-friction-method", "run_paths": "RUN.npz", "recording_paths": "--recording FILE"}
+         "tolerance": "--tolerance", "voicing_db": "--voicing-db", "critical_method": "--critical-friction-method", "run_paths": "RUN.npz", "recording_paths": "--recording FILE"}
 SIGNAL_EXIT = {signal.SIGINT: 130, signal.SIGTERM: 143}
 
 # option declarations shared by several commands
@@ -199,13 +199,16 @@ def analyze_command(
                                    help="Time for zooms and harmonics (repeatable)."),
     channel: Optional[int] = typer.Option(None, "--channel", metavar="N",
                                           help="Audio channel (0-based); default: the mix."),
+    voicing_db: Optional[float] = typer.Option(None, "--voicing-db", metavar="DB",
+                                               help="Recordings: how far a frame's strongest harmonic must stand above "
+                                                    "its local floor to count as a tone [default: 15]."),
     overwrite: bool = OVERWRITE_OPTION,
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Report on a simulation or a recorded squeak: report.html, report.md, figures/, summary.json."""
     from squeaklab.report.run_report import analyze_source
 
-    path, line = analyze_source(source, out, at_s=at, channel=channel, overwrite=overwrite,
+    path, line = analyze_source(source, out, at_s=at, channel=channel, overwrite=overwrite, voicing_db=voicing_db,
                                 progress=_progress("analyze", quiet))
     _say(f"wrote {path}/ (report.html, report.md, summary.json, figures/): {line}")
 

@@ -495,8 +495,9 @@ def test_a_damaged_case_file_is_computed_again(tmp_path, small_sweep):
       "--critical-friction-method", "both", "--out", "X"], "--critical-friction-method = 'both'"),
     (["compare", "RUN", "--start", "3", "--end", "1", "--out", "EXISTING"], "--end 1.0: must be after the start"),
     (["simulate", "--set", "implant.foo=1"], "[implant] has head_radius_m"),
+    (["analyze", "RUN", "--voicing-db", "10", "--out", "X"], "--voicing-db: applies to recordings"),
 ], ids=["simulate", "listen", "analyze", "stability", "sweep", "friction_range_reversed",
-        "friction_range_text", "critical_method", "compare_window_first", "unknown_key_no_far_guess"])
+        "friction_range_text", "critical_method", "compare_window_first", "unknown_key_no_far_guess", "voicing_db_on_a_run"])
 def test_arguments_are_checked_before_anything_else(tmp_path, run_file, args, fragment):
     (tmp_path / "EXISTING").mkdir()
     args = [str(run_file[0]) if a == "RUN" else str(tmp_path / a) if a in ("X", "EXISTING") else a for a in args]

@@ -66,3 +66,38 @@ def test_a_tone_above_the_band_is_not_tracked_by_its_subharmonics():
     t = np.arange(fs // 2) / fs
     track = track_f0(np.sin(2 * np.pi * 32900.0 * t), fs, 300.0, 8000.0)
     assert not track.voiced.any()
+
+
+def _glide_in_pink_noise(snr_dB: float, fs: int = 48_000, seconds: float = 3.0, seed: int = 3):
+    """A tone gliding 1.5 -> 3 kHz with a 5 Hz vibrato, in pink noise at ``snr_dB`` over the
+    whole band; returns (signal, its instantaneous frequency, the noise alone)."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(int(fs * seconds)) / fs
+    f = 1500 + 1500 * t / seconds + 150 * np.sin(2 * np.pi * 5 * t)
+    tone = np.sin(2 * np.pi * np.cumsum(f) / fs)
+    spectrum = np.fft.rfft(rng.standard_normal(t.size))
+    spectrum /= np.sqrt(np.maximum(np.arange(spectrum.size), 1))          # 1/f power
+    pink = np.fft.irfft(spectrum, t.size)
+    pink *= np.sqrt(np.mean(tone ** 2) / np.mean(pink ** 2)) * 10 ** (-snr_dB / 20)
+    return 0.05 * (tone + pink), (t, f), 0.05 * pink
+
+
+def test_recordings_voice_a_tone_in_noise_that_white_and_pink_noise_never_make():
+    """The recording default (15 dB) finds a glide at -5 dB SNR in pink noise in most frames,
+    more than the 20 dB of a run; noise alone never sounds."""
+    from squeaklab.analysis.squeak import analyze_squeak
+
+    fs = 48_000
+    signal, (t, f), pink = _glide_in_pink_noise(-5.0)
+    found = {}
+    for db in (None, 20.0):
+        sq = analyze_squeak(signal, fs, "FS", min_prominence_db=db)
+        track = sq.track
+        right = track.voiced & (np.abs(track.f0_Hz / np.interp(track.time_s, t, f) - 1) < 0.03)
+        found[db] = right.mean()
+    assert found[None] >= 0.7 and found[None] > found[20.0] + 0.15
+    white = 0.05 * np.random.default_rng(4).standard_normal(signal.size)
+    for noise in (white, pink):
+        sq = analyze_squeak(noise, fs, "FS")
+        assert sq.summary.whole.sounding_s == 0.0 and not sq.summary.squeaks
+    assert analyze_squeak(white, fs, "FS").track.voiced.mean() == 0.0

@@ -24,7 +24,7 @@ from .bands import squeak_f0_band
 from .pitch import F0Track, track_f0
 from .section import Section
 from ..linear.stability import SELF_EXCITED_GROWTH_1_S, stability_of_run
-from .verdict import MIN_LEVEL_BY_UNIT, Verdict, squeak_verdict
+from .verdict import MIN_LEVEL_BY_UNIT, MIN_PROMINENCE_BY_UNIT, Verdict, squeak_verdict
 
 STANCE_LOAD_FRACTION = 0.25
 PHASES = ("whole", "stance", "swing")
@@ -189,12 +189,18 @@ def summarize(track: F0Track, verdict: Verdict, unit: str, stance: np.ndarray | 
                          stance_threshold_N, rule)
 
 
-def analyze_squeak(signal, fs: float, unit: str, t0: float = 0.0, run=None) -> SqueakAnalysis:
+def analyze_squeak(signal, fs: float, unit: str, t0: float = 0.0, run=None,
+                   min_prominence_db: float | None = None) -> SqueakAnalysis:
     """Track, judge and summarise ``signal`` (N,) or (N, channels) starting at time ``t0``;
     with ``run`` (its Result) the frames are also split into stance and swing and judged
-    self-excited or not by the run's linear stability at each frame."""
+    self-excited or not by the run's linear stability at each frame. ``min_prominence_db``
+    is the voicing threshold (default by ``unit``: 20 dB for a run, 15 dB for a recording)."""
+    from ..inputs.config import argument
+
     fmin, fmax = squeak_f0_band(fs)
-    track = track_f0(signal, fs, fmin, fmax, min_level=MIN_LEVEL_BY_UNIT[unit])
+    prominence = (MIN_PROMINENCE_BY_UNIT[unit] if min_prominence_db is None
+                  else argument("voicing_db", min_prominence_db, low=6.0, high=60.0, unit="dB"))
+    track = track_f0(signal, fs, fmin, fmax, min_level=MIN_LEVEL_BY_UNIT[unit], min_prominence_db=prominence)
     track.time_s = track.time_s + t0
     if run is None:
         verdict = squeak_verdict(track)

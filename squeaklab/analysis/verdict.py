@@ -19,6 +19,11 @@ MIN_RUN_FRAMES = 3          # a sounding stretch is at least this many consecuti
 # frame RMS a squeak must reach, by the unit of the signal: head acceleration (m/s², a
 # stated convention, not an audibility model) and a recording (-60 dB re full scale)
 MIN_LEVEL_BY_UNIT = {"m/s²": 1.0, "FS": 1e-3}
+# how far a voiced frame's strongest harmonic stands above its local floor, by the unit: a
+# simulation has no noise, a recording does. 15 dB finds a tone gliding through pink noise at
+# -5 dB SNR in 77 % of its frames (20 dB: 52 %) while pink noise alone is voiced in 0.3 % of
+# frames, never 3 in a row, and white noise in none (docs/model.md, "Analysis")
+MIN_PROMINENCE_BY_UNIT = {"m/s²": 20.0, "FS": 15.0}
 
 
 @dataclass

@@ -274,7 +274,7 @@ def analyze_run_report(run, out, at_s: list[float] | None = None, overwrite: boo
 # --- recordings --------------------------------------------------------------------------------
 
 def analyze_audio_report(recording, out, at_s: list[float] | None = None, overwrite: bool = False,
-                         progress=None) -> Path:
+                         progress=None, voicing_db: float | None = None) -> Path:
     """Analyse a recorded squeak and write its report folder ``out``."""
     from .run_figures import spectrogram_f0, squeak_figure
     from ..analysis.harmonics import harmonic_analysis
@@ -286,7 +286,7 @@ def analyze_audio_report(recording, out, at_s: list[float] | None = None, overwr
     fs = recording.sample_rate_Hz
     duration = recording.signal.size / fs
     at = resolve_at(at_s, 0.0, duration) if at_s else []
-    sq = analyze_squeak(recording.signal, fs, "FS")
+    sq = analyze_squeak(recording.signal, fs, "FS", min_prominence_db=voicing_db)
     spec = spectrogram(recording.signal, fs)
     time = np.arange(recording.signal.size) / fs
     fmin, fmax = squeak_f0_band(fs)
@@ -356,18 +356,24 @@ def summary_line(summary: dict) -> str:
 
 
 def analyze_source(source: str | Path, out: str | Path | None = None, *, at_s=None,
-                   channel: int | None = None, overwrite: bool = False, progress=None):
+                   channel: int | None = None, overwrite: bool = False, progress=None,
+                   voicing_db: float | None = None):
     """Report on a result file or a recording; returns (report folder, one-line summary).
-    The folder defaults to ``<source>-report`` beside the source."""
+    The folder defaults to ``<source>-report`` beside the source. ``voicing_db`` (recordings
+    only) is how far a frame's strongest harmonic must stand above its local floor."""
     source = Path(source)
     out = Path(files.require_name(out)) if out is not None else source.with_name(f"{source.stem}-report")
+    kind = source_kind(source)
+    if voicing_db is not None and kind == "result":
+        raise SqueaklabError(f"{name('voicing_db')}: applies to recordings; a run is judged at 20 dB (a "
+                             "simulation has no noise floor to set it against)")
     files.check_output(out, overwrite=overwrite, folder=True, inputs=[source])
-    if source_kind(source) == "result":
+    if kind == "result":
         from ..simulation.result import load_result
 
         path = analyze_run_report(load_result(source), out, at_s, overwrite, str(source), progress)
     else:
         from ..sound.recordings import read_recording
 
-        path = analyze_audio_report(read_recording(source, channel), out, at_s, overwrite, progress)
+        path = analyze_audio_report(read_recording(source, channel), out, at_s, overwrite, progress, voicing_db)
     return path, summary_line(json.loads((path / "summary.json").read_text()))
