@@ -389,3 +389,17 @@ def test_the_workers_end_with_the_sweep(tmp_path, how):
         time.sleep(0.2)
     assert not any(_alive(p) for p in workers)
     assert list((out / "cases").glob("*.json"))                    # what finished is kept
+
+
+def test_progress_reports_running_cases_and_how_far_they_are(tmp_path):
+    """Between finished cases the progress callback hears, at least every 2 s, how many cases
+    run and how much of their simulated time is done (which only grows)."""
+    notes = []
+    spec = build_spec(params=["implant.head_radius_m=0.014,0.016"])      # whole 1 s cycles
+    run_sweep(spec, tmp_path / "progress", executor="process", workers=2,
+              progress=lambda done, total, note: notes.append((done, total, note)))
+    running = [(done, note) for done, _, note in notes if "running" in note]
+    assert running and any("simulated on average" in note for _, note in running)
+    dones = [done for done, _, _ in notes]
+    assert dones == sorted(dones) and notes[-1][0] == notes[-1][1] == 2
+    assert not list((tmp_path / "progress" / "cases").glob(".running-*"))

@@ -28,7 +28,7 @@ from ..inputs.parameters import dynamic_to_static_ratio
 from .executors import open_executor
 from .spec import Case, SweepSpec
 from .store import SweepStore
-from .worker import run_case
+from .worker import run_case, running_fraction
 
 DEFAULT_FRICTION_SEARCH = (0.02, 0.6)
 DEFAULT_FRICTION_TOLERANCE = 0.01
@@ -93,7 +93,8 @@ def _cost(case: Case) -> float:
 
 def _job(case: Case, store: SweepStore, keep_runs: bool) -> dict:
     return {"index": case.index, "config": case.config, "config_hash": case.config_hash,
-            "run_path": str(store.run_path(case)) if keep_runs else None}
+            "run_path": str(store.run_path(case)) if keep_runs else None,
+            "progress_path": str(store.progress_path(case))}
 
 
 def run_cases(executor, cases: list[Case], store: SweepStore, window: int, keep_runs: bool = False,
@@ -110,14 +111,21 @@ def run_cases(executor, cases: list[Case], store: SweepStore, window: int, keep_
         if case is not None:
             in_flight[executor.submit(run_case, _job(case, store, keep_runs))] = case
 
+    def running(flight) -> list[float]:
+        """The simulated fractions the running cases last reported."""
+        fractions = (running_fraction(store.progress_path(c)) for c in flight.values())
+        return [f for f in fractions if f is not None]
+
     for _ in range(window):
         submit_next()
     computed = 0
     while in_flight:
         finished, _ = concurrent.futures.wait(in_flight, timeout=HEARTBEAT_S,
                                               return_when=concurrent.futures.FIRST_COMPLETED)
-        if not finished and progress is not None:      # long cases: say that they run
-            progress(total_done + computed, total, f"{len(in_flight)} case(s) running")
+        if not finished and progress is not None:      # long cases: say how far they are
+            known = running(in_flight)
+            progress(total_done + computed + sum(known), total, f"{len(in_flight)} case(s) running" + (
+                f", {100 * sum(known) / len(known):.0f} % simulated on average" if known else ""))
         for future in finished:
             case = in_flight.pop(future)
             try:
@@ -128,7 +136,7 @@ def run_cases(executor, cases: list[Case], store: SweepStore, window: int, keep_
             store.write_case(case, result)
             computed += 1
             if progress is not None:
-                progress(total_done + computed, total, f"case {case.index}")
+                progress(total_done + computed + sum(running(in_flight)), total, f"case {case.index}")
             submit_next()
     return computed
 

@@ -92,6 +92,10 @@ class SweepStore:
         files.write_text(self.cases_dir / f"{case.file_stem}.json", files.to_json(record), overwrite=True)
         return record
 
+    def progress_path(self, case: Case) -> Path:
+        """Where a running case says how far it is (removed when it ends)."""
+        return self.cases_dir / f".running-{case.file_stem}"
+
     def run_path(self, case: Case) -> Path:
         (self.folder / RUNS).mkdir(exist_ok=True)
         return self.folder / RUNS / f"{case.file_stem}.npz"

@@ -48,10 +48,37 @@ def init_worker(in_own_process: bool = True) -> None:
         pass
 
 
+class _Reporter:
+    """Writes the simulated fraction of a running case to ``path`` about once a second, for the
+    sweep's progress line (best effort: a worker without the sweep's folder just skips it)."""
+
+    def __init__(self, path: str | None):
+        self.path, self.last = path, 0.0
+
+    def __call__(self, simulated_s: float, total_s: float, steps: int) -> None:
+        now = time.monotonic()
+        if self.path is None or now - self.last < 1.0:
+            return
+        self.last = now
+        try:
+            with open(self.path, "w") as fh:
+                fh.write(f"{simulated_s / total_s if total_s > 0 else 1.0:.4f}")
+        except OSError:
+            self.path = None
+
+
+def running_fraction(path) -> float | None:
+    """What a running case's reporter last wrote (None when nothing yet)."""
+    try:
+        return min(1.0, max(0.0, float(open(path).read())))
+    except (OSError, ValueError):
+        return None
+
+
 def run_case(job: dict) -> dict:
-    """Simulate and summarise one case: ``job`` holds index, config, config_hash and
-    run_path (where to keep the result, or None). Never raises for a case's own failure:
-    the error is part of the returned row."""
+    """Simulate and summarise one case: ``job`` holds index, config, config_hash, run_path
+    (where to keep the result, or None) and progress_path (where to say how far it is, or
+    None). Never raises for a case's own failure: the error is part of the returned row."""
     from ..analysis.run_analysis import design_metrics
     from ..analysis.squeak import analyze_run_squeak
     from ..analysis.vibration import vibration_of_run
@@ -62,7 +89,7 @@ def run_case(job: dict) -> dict:
     row: dict = {}
     error = ""
     try:
-        run = simulate(job["config"])
+        run = simulate(job["config"], progress=_Reporter(job.get("progress_path")))
         vibration = vibration_of_run(run)
         summary = analyze_run_squeak(run, vibration).summary
         row.update(summary.row().as_dict())
@@ -80,5 +107,10 @@ def run_case(job: dict) -> dict:
         error = f"{type(exc).__name__}: {exc}"
     row["wall_s"] = time.perf_counter() - start
     row["error"] = error
+    if job.get("progress_path"):
+        try:
+            os.unlink(job["progress_path"])
+        except OSError:
+            pass
     return {"index": job["index"], "config_hash": job["config_hash"], "row": row,
             "host": os.uname().nodename, "pid": os.getpid()}
