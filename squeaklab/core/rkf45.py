@@ -194,25 +194,6 @@ def _start_contact(t, y, model, counters, onsets):
     return impact_velocity, 0.1 * peak / impact_velocity
 
 
-@inline_kernel
-def _f(t, y, impact_velocity, model, table, knots_per_s, ev, dydt):
-    """dydt = f(t, y), through the evaluation record ``ev``."""
-    evaluate(t, y, impact_velocity, model, table, knots_per_s, ev)
-    _derivative(y, ev, dydt)
-
-
-@inline_kernel
-def _redo_to_onset(t, y, h_step, k, y_new, f_new, y_stage, err, ev, impact_velocity, model, table,
-                   knots_per_s, clearance):
-    """The force switched on inside this accepted step, so its interpolant is poor past the
-    onset. Locate the onset on it, then redo the step up to there: that part is free flight,
-    so the state at the onset (and delta-dot(-)) comes out right. Returns the new length."""
-    h_step *= _onset_fraction(h_step, y, k[0], y_new, f_new, clearance, y_stage)
-    rk_step(t, y, h_step, k, y_new, y_stage, err, ev, impact_velocity, model, table, knots_per_s, False)
-    _f(t + h_step, y_new, impact_velocity, model, table, knots_per_s, ev, f_new)
-    return h_step
-
-
 @kernel
 def integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s, settings,
               out, t_first_sample, sample_rate_hz):
@@ -224,11 +205,6 @@ def integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s,
     sample index and the status (layout.STATUS_*) from one call to the next; ``onsets``
     (rows of layout.ONSET_*) logs the first contact onsets. Returns nothing: on failure
     the status says why and ``state`` holds the last accepted point.
-
-    The loop is the step control; ``_redo_to_onset`` shortens an accepted step in which a
-    contact starts and ``_write_samples`` fills the output from a step's interpolant. (The
-    trial step stays written out here: wrapped in a function of its own, inline or not, the
-    full default cycle ran 25-35 % slower.)
     """
     y = np.empty(6)
     y_new = np.empty(6)
@@ -250,7 +226,8 @@ def integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s,
     if counters[L.COUNT_NEXT_SAMPLE] == 0 and out.shape[0] > 0:   # the initial state is sample 0
         write_sample(t, y, impact_velocity, model, table, knots_per_s, out[0])
         counters[L.COUNT_NEXT_SAMPLE] = 1
-    _f(t, y, impact_velocity, model, table, knots_per_s, ev, k[0])
+    evaluate(t, y, impact_velocity, model, table, knots_per_s, ev)
+    _derivative(y, ev, k[0])
     previous_rejected = False
     status = L.STATUS_RUNNING
 
@@ -275,13 +252,20 @@ def integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s,
             continue
 
         t_new = t_end if last else t + h
-        _f(t_new, y_new, impact_velocity, model, table, knots_per_s, ev, f_new)
+        evaluate(t_new, y_new, impact_velocity, model, table, knots_per_s, ev)
+        _derivative(y_new, ev, f_new)
         h_step = t_new - t
         onset = free_flight and _penetration(y_new, clearance) > 0.0
         if onset:
-            h_step = _redo_to_onset(t, y, h_step, k, y_new, f_new, y_stage, err, ev, impact_velocity,
-                                    model, table, knots_per_s, clearance)
+            # The force switched on inside this step, so its interpolant is poor past the
+            # onset. Locate the onset on it, then redo the step up to there: that part is
+            # free flight, so the state at the onset (and delta-dot(-)) comes out right.
+            h_step *= _onset_fraction(h_step, y, k[0], y_new, f_new, clearance, y_stage)
+            rk_step(t, y, h_step, k, y_new, y_stage, err, ev, impact_velocity, model, table,
+                    knots_per_s, False)
             t_new = t + h_step
+            evaluate(t_new, y_new, impact_velocity, model, table, knots_per_s, ev)
+            _derivative(y_new, ev, f_new)
             last = False
             onset = _penetration(y_new, clearance) > 0.0
 
@@ -298,7 +282,8 @@ def integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s,
             h = _grown_step(h, norm, previous_rejected)
         if onset:
             impact_velocity, h_contact = _start_contact(t, y, model, counters, onsets)
-            _f(t, y, impact_velocity, model, table, knots_per_s, ev, k[0])
+            evaluate(t, y, impact_velocity, model, table, knots_per_s, ev)
+            _derivative(y, ev, k[0])
             h = min(h, h_contact)
         previous_rejected = False
 
