@@ -225,26 +225,22 @@ def preset_gait(name: str, period_s: float = 1.0, body_weight_N: float = 750.0,
     return Gait(name, period_s, phase * period_s, load, angles, frame, rotation_model)
 
 
-def read_gait_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Parse a gait CSV strictly: (time_s, load_N (n, 3), angles_deg (n, 3)).
-
-    One cycle: a header row naming exactly ``GAIT_COLUMNS`` (any order), then at least
-    ``MIN_GAIT_ROWS`` rows with strictly increasing times from 0; the last row closes the
-    cycle (its time is the cycle length, its values repeat the first row's).
-    """
+def _csv_rows(path: Path, where: str) -> list[list[str]]:
+    """The non-empty rows of a UTF-8 CSV file of at most MAX_GAIT_FILE_BYTES."""
     from ..base.errors import SqueaklabError
     from ..base.files import read_input
 
-    path = Path(path)
-    where = f"gait.file {str(path)!r}"
     try:
-        data = read_input(path, MAX_GAIT_FILE_BYTES, "gait.file", "a gait CSV")
-        text = data.decode("utf-8-sig")
+        text = read_input(path, MAX_GAIT_FILE_BYTES, "gait.file", "a gait CSV").decode("utf-8-sig")
     except UnicodeDecodeError:
         raise GaitFileError(f"{where}: is not a UTF-8 text CSV") from None
     except SqueaklabError as exc:
         raise GaitFileError(str(exc)) from None
-    rows = [r for r in csv.reader(text.splitlines()) if r and any(c.strip() for c in r)]
+    return [r for r in csv.reader(text.splitlines()) if r and any(c.strip() for c in r)]
+
+
+def _columns(rows: list[list[str]], where: str) -> dict[str, np.ndarray]:
+    """Each of GAIT_COLUMNS as finite numbers, from a header row naming exactly them."""
     if not rows:
         raise GaitFileError(f"{where}: is empty; expected a header with {', '.join(GAIT_COLUMNS)}")
     header = [c.strip() for c in rows[0]]
@@ -275,7 +271,11 @@ def read_gait_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]
                 raise GaitFileError(f"{where}: line {line}, column {header[j]}: "
                                     f"{cell.strip()!r} is not a finite number")
             data[i, j] = value
-    cols = {name: data[:, header.index(name)] for name in GAIT_COLUMNS}
+    return {name: data[:, header.index(name)] for name in GAIT_COLUMNS}
+
+
+def _check_cycle(cols: dict[str, np.ndarray], where: str) -> None:
+    """Loads and angles within their limits; one closed cycle in strictly increasing time from 0."""
     for column, limit, unit in (("load_x_N", MAX_LOAD_N, "N"), ("load_y_N", MAX_LOAD_N, "N"),
                                 ("load_z_N", MAX_LOAD_N, "N"), ("flexion_deg", MAX_ANGLE_DEG, "deg"),
                                 ("abduction_deg", MAX_ANGLE_DEG, "deg"),
@@ -298,10 +298,23 @@ def read_gait_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]
             raise GaitFileError(
                 f"{where}: the last row must close the cycle, but {name} is {last:.12g} there and "
                 f"{first:.12g} at t = 0; append a row at the cycle length repeating the first row")
+
+
+def read_gait_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Parse a gait CSV strictly: (time_s, load_N (n, 3), angles_deg (n, 3)).
+
+    One cycle: a header row naming exactly ``GAIT_COLUMNS`` (any order), then at least
+    ``MIN_GAIT_ROWS`` rows with strictly increasing times from 0; the last row closes the
+    cycle (its time is the cycle length, its values repeat the first row's).
+    """
+    path = Path(path)
+    where = f"gait.file {str(path)!r}"
+    cols = _columns(_csv_rows(path, where), where)
+    _check_cycle(cols, where)
     load = np.column_stack([cols["load_x_N"], cols["load_y_N"], cols["load_z_N"]])
     angles = np.column_stack([cols["flexion_deg"], cols["abduction_deg"], cols["rotation_deg"]])
-    load[-1], angles[-1] = load[0], angles[0]
-    return time, load, angles
+    load[-1], angles[-1] = load[0], angles[0]      # exactly closed, for the periodic spline
+    return cols["time_s"], load, angles
 
 
 def gait_from_config(gait_cfg: dict) -> Gait:

@@ -106,17 +106,9 @@ def _cup_plane(ax):
 
 # --- the squeak ------------------------------------------------------------------------------
 
-def squeak_figure(sq, title: str, run=None):
-    """f0 of the sounding frames over time, coloured by gait phase, its energy-weighted
-    distribution per phase, the frame level against the voicing threshold and (for a run)
-    the load that decides stance and swing."""
-    has_gait = run is not None and sq.stance is not None
-    fig = figure(figsize=(11, 7.4 if has_gait else 6))
-    rows = [2.3, 1, 1] if has_gait else [2.3, 1]
-    grid = fig.add_gridspec(len(rows), 2, width_ratios=[4, 1.35], height_ratios=rows)
-    ax_f0 = fig.add_subplot(grid[0, 0])
-    ax_hist = fig.add_subplot(grid[0, 1], sharey=ax_f0)
-    ax_level = fig.add_subplot(grid[1, 0], sharex=ax_f0)
+def _f0_panels(ax_f0, ax_hist, sq) -> list[str]:
+    """f0 of the sounding frames per phase (squeak frames filled, ringing ones hollow), the
+    dominant f0 lines and the energy-weighted distribution; returns the note's lines."""
     tr, v, s = sq.track, sq.verdict, sq.summary
     phases = [("stance", sq.stance), ("swing", ~sq.stance)] if sq.stance is not None else [("whole", None)]
     sounding_f0 = tr.f0_Hz[v.sounding]
@@ -149,6 +141,48 @@ def squeak_figure(sq, title: str, run=None):
         ax_f0.axhline(s.whole.f0_dominant_Hz / 1e3, color="k", ls=":", lw=1.2)
         lines = [f"whole cycle: dominant {si(s.whole.f0_dominant_Hz, 'Hz')}", "   (dotted line)", ""] + lines
     ax_f0.set_ylim(0, 1.15 * top)
+    return lines
+
+
+def _level_and_load(fig, grid, ax_f0, ax_level, sq, run, has_gait):
+    """The frame level against the voicing gate and (for a run) the load with the stance
+    threshold; returns the bottom axes. Legends sit above the axes, never over a curve."""
+    tr, s = sq.track, sq.summary
+    level_db = 20 * np.log10(np.maximum(tr.level, 1e-12))
+    ax_level.plot(tr.time_s, level_db, color="k", lw=1, label="frame RMS level")
+    threshold = tr.rule["min_level"]
+    if threshold > 0:
+        ax_level.axhline(20 * np.log10(threshold), color="tab:red", ls="--", lw=1,
+                         label=f"voicing level {threshold:g} {s.unit}")
+    ax_level.set_ylabel(f"level (dB re 1 {s.unit})")
+    above = {"loc": "lower right", "bbox_to_anchor": (1.0, 1.0), "ncol": 2, "frameon": False, "borderaxespad": 0.2}
+    ax_level.legend(**above)
+    if not has_gait:
+        return ax_level
+    ax_load = fig.add_subplot(grid[2, 0], sharex=ax_f0)
+    ax_level.tick_params(labelbottom=False)
+    t_ds = _strided(run.time_s, 3000)
+    ax_load.plot(t_ds, np.linalg.norm(_strided(run.load_N, 3000), axis=1) / 1e3, color="tab:brown", lw=1.2,
+                 label="|load|")
+    ax_load.axhline(s.stance_threshold_N / 1e3, color="tab:brown", ls=":", lw=1, label="stance threshold")
+    ax_load.set_ylabel("load (kN)")
+    ax_load.legend(**above)
+    return ax_load
+
+
+def squeak_figure(sq, title: str, run=None):
+    """f0 of the sounding frames over time, coloured by gait phase, its energy-weighted
+    distribution per phase, the frame level against the voicing threshold and (for a run)
+    the load that decides stance and swing."""
+    has_gait = run is not None and sq.stance is not None
+    fig = figure(figsize=(11, 7.4 if has_gait else 6))
+    rows = [2.3, 1, 1] if has_gait else [2.3, 1]
+    grid = fig.add_gridspec(len(rows), 2, width_ratios=[4, 1.35], height_ratios=rows)
+    ax_f0 = fig.add_subplot(grid[0, 0])
+    ax_hist = fig.add_subplot(grid[0, 1], sharey=ax_f0)
+    ax_level = fig.add_subplot(grid[1, 0], sharex=ax_f0)
+    tr, s = sq.track, sq.summary
+    lines = _f0_panels(ax_f0, ax_hist, sq)
     ax_f0.set_ylabel("f0 (kHz); dashed: dominant")
     verdict_text = {"squeak": f"squeaks ({s.whole.mechanism})" if s.whole.mechanism else "squeaks",
                     "ringing": "does not squeak: its tone is ringing, not fed by friction",
@@ -164,26 +198,7 @@ def squeak_figure(sq, title: str, run=None):
     ax_note.axis("off")
     ax_note.text(0.04, 0.8, "\n".join(lines), va="top", ha="left", fontsize=8.5, linespacing=1.35,
                  transform=ax_note.transAxes)
-    level_db = 20 * np.log10(np.maximum(tr.level, 1e-12))
-    ax_level.plot(tr.time_s, level_db, color="k", lw=1, label="frame RMS level")
-    threshold = tr.rule["min_level"]
-    if threshold > 0:
-        ax_level.axhline(20 * np.log10(threshold), color="tab:red", ls="--", lw=1,
-                         label=f"voicing level {threshold:g} {s.unit}")
-    ax_level.set_ylabel(f"level (dB re 1 {s.unit})")
-    above = {"loc": "lower right", "bbox_to_anchor": (1.0, 1.0), "ncol": 2, "frameon": False, "borderaxespad": 0.2}
-    ax_level.legend(**above)          # above the axes: never over the curve
-    last = ax_level
-    if has_gait:
-        ax_load = fig.add_subplot(grid[2, 0], sharex=ax_f0)
-        ax_level.tick_params(labelbottom=False)
-        t_ds = _strided(run.time_s, 3000)
-        ax_load.plot(t_ds, np.linalg.norm(_strided(run.load_N, 3000), axis=1) / 1e3, color="tab:brown", lw=1.2,
-                     label="|load|")
-        ax_load.axhline(s.stance_threshold_N / 1e3, color="tab:brown", ls=":", lw=1, label="stance threshold")
-        ax_load.set_ylabel("load (kN)")
-        ax_load.legend(**above)
-        last = ax_load
+    last = _level_and_load(fig, grid, ax_f0, ax_level, sq, run, has_gait)
     for ax in [ax_f0, ax_level] + ([last] if has_gait else []):
         for a0, a1 in (spans(tr.time_s, sq.stance) if sq.stance is not None else []):
             ax.axvspan(a0 - 0.5 * tr.hop_s, a1 - 0.5 * tr.hop_s, color=PHASE_COLOURS["stance"], alpha=0.06, lw=0)
