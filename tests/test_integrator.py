@@ -41,7 +41,7 @@ def test_reference_rhs_is_the_same_model(stance_start):
     for _ in range(300):
         y = y0 * (1 + 0.05 * rng.standard_normal(6))
         t = rng.uniform(0.0, 1.0)
-        core.derivative(t, y, impact, model, table, knots_per_s, dydt)
+        core.derivative(t, y, impact, model, None, table, knots_per_s, dydt)
         assert np.allclose(reference(t, y), dydt, rtol=1e-12, atol=1e-12 * np.abs(dydt).max())
 
 
@@ -53,7 +53,7 @@ def test_compiled_integrator_agrees_with_scipy_rk45(stance_start, rtol, atol_p, 
 
     def rhs(t, y):
         out = np.empty(6)
-        core.derivative(t, y, impact, model, table, knots_per_s, out)
+        core.derivative(t, y, impact, model, None, table, knots_per_s, out)
         return out
 
     sol = solve_ivp(rhs, (WINDOW_START_S, WINDOW_START_S + WINDOW_S), y0, method="RK45",

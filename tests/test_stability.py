@@ -37,9 +37,9 @@ def eigen_at_equilibrium(cfg, impact=0.5):
     model = model_vector(resolve_config(cfg))
     load, omega = np.array([0.0, 0.0, LOAD_N]), np.array([OMEGA, 0.0, 0.0])
     y = np.empty(6)
-    assert core.steady_sliding_state(load, omega, model, y) > 0
+    assert core.steady_sliding_state(load, omega, model, None, y) > 0
     jac = np.empty((6, 6))
-    core.jacobian(y, load, omega, impact, model, jac)
+    core.jacobian(y, load, omega, impact, model, None, jac)
     return y, np.linalg.eigvals(jac)
 
 
@@ -53,19 +53,19 @@ def test_analytic_jacobian_equals_central_differences_of_the_compiled_rhs(fricti
     load, omega = np.array([0.0, 0.0, LOAD_N]), np.array([OMEGA, 0.0, 0.0])
     rng = np.random.default_rng(11)
     y_eq = np.empty(6)
-    core.steady_sliding_state(load, omega, model, y_eq)
+    core.steady_sliding_state(load, omega, model, None, y_eq)
     for _ in range(20):   # states near, not at, the equilibrium: moving, sliding, compressing
         y = y_eq + np.r_[1e-7 * rng.standard_normal(3), 1e-3 * rng.standard_normal(3)]
         analytic = np.empty((6, 6))
-        core.jacobian(y, load, omega, 0.5, model, analytic)
+        core.jacobian(y, load, omega, 0.5, model, None, analytic)
         numeric = np.empty((6, 6))
         for j in range(6):
             h = 1e-12 if j < 3 else 1e-8
             plus, minus, dp, dm = y.copy(), y.copy(), np.empty(6), np.empty(6)
             plus[j] += h
             minus[j] -= h
-            core.derivative(0.1, plus, 0.5, model, table, knots_per_s, dp)
-            core.derivative(0.1, minus, 0.5, model, table, knots_per_s, dm)
+            core.derivative(0.1, plus, 0.5, model, None, table, knots_per_s, dp)
+            core.derivative(0.1, minus, 0.5, model, None, table, knots_per_s, dm)
             numeric[:, j] = (dp - dm) / (2 * h)
         scale = np.abs(analytic).max(axis=0)       # per column: position vs velocity units
         assert np.all(np.abs(analytic - numeric) <= 1e-5 * scale + 1e-12), (friction, contact)
@@ -78,7 +78,7 @@ def test_equilibrium_leans_by_the_friction_angle_and_balances_the_load():
     assert math.degrees(math.acos(n[2])) == pytest.approx(math.degrees(math.atan(0.15)), abs=1e-9)
     table, knots_per_s = STEADY.forcing_table()
     dydt = np.empty(6)
-    core.derivative(0.0, y, 0.5, model_vector(resolve_config(cfg)), table, knots_per_s, dydt)
+    core.derivative(0.0, y, 0.5, model_vector(resolve_config(cfg)), None, table, knots_per_s, dydt)
     mass = derive(resolve_config(cfg)).head_mass_kg
     assert np.abs(dydt[3:]).max() * mass < 1e-9 * LOAD_N   # at rest: forces balance
 
@@ -126,7 +126,7 @@ def _growth_in_the_time_domain(cfg, amplitude_m=1e-11, top_m=1e-8):
     linear = stability(cfg, [0.0], gait=STEADY)
     y = np.empty(6)
     model = model_vector(resolve_config(cfg))
-    core.steady_sliding_state(np.array([0.0, 0.0, LOAD_N]), np.array([OMEGA, 0.0, 0.0]), model, y)
+    core.steady_sliding_state(np.array([0.0, 0.0, LOAD_N]), np.array([OMEGA, 0.0, 0.0]), model, None, y)
     start = y[:3] + np.array([0.0, amplitude_m, 0.0])
     rate, freq = linear.growth_rate_1_s[0], linear.frequency_Hz[0]
     run = squeaklab.simulate(cfg, gait=STEADY, initial_position_m=start,

@@ -38,17 +38,37 @@ FRICTION_STRIBECK = 2
 FRICTION_CODES = {"stribeck": FRICTION_STRIBECK, "coulomb": FRICTION_COULOMB,
                   "none": FRICTION_NONE}
 
+# --- compliant stem vector (``stem``; ``None`` stands for a rigid stem) ----------------------
+# A separate argument, not part of ``model``: numba compiles the integrator once for
+# stem=None and once for an array, and prunes the stem code from the rigid one.
+STEM_MASS_KG = 0
+STEM_STIFFNESS_N_M = 1       # 3x3, row-major, cup frame: K_s = m_s sum_i omega_i^2 a_i a_i^T
+STEM_DAMPING_N_S_M = 10      # 3x3, row-major: C_s = 2 zeta m_s sum_i omega_i a_i a_i^T
+STEM_COMPLIANCE_M_N = 19     # 3x3, row-major: K_s^-1
+N_STEM = 28
+
 # --- forcing table channels (load in the cup frame, then head angular velocity) ---------
 FORCING_LOAD = 0             # 3 channels, N
 FORCING_OMEGA = 3            # 3 channels, rad/s
 N_FORCING = 6
 
+# --- the model's state y ----------------------------------------------------------------------
+# head position (m), head velocity (m/s); with a compliant stem, then the stem body's
+# position (m) and velocity (m/s). The head always comes first, so everything that only
+# needs the head reads y[:6] whatever the model.
+Y_HEAD_POSITION = 0
+Y_HEAD_VELOCITY = 3
+Y_STEM_POSITION = 6
+Y_STEM_VELOCITY = 9
+N_Y_RIGID = 6
+N_Y_COMPLIANT = 12
+
 # --- integrator state vector (``state``) -------------------------------------------------
 STATE_T = 0
-STATE_Y = 1                  # 6 entries: position (m), velocity (m/s)
-STATE_H = 7                  # next trial step, s
-STATE_IMPACT_VELOCITY = 8    # delta-dot at the start of the current contact, m/s
-N_STATE = 9
+STATE_H = 1                  # next trial step, s
+STATE_IMPACT_VELOCITY = 2    # delta-dot at the start of the current contact, m/s
+STATE_Y = 3                  # the model's y (N_Y_RIGID or N_Y_COMPLIANT entries)
+N_STATE = STATE_Y + N_Y_COMPLIANT
 
 # --- integrator counters (``counters``, int64) --------------------------------------------
 COUNT_ACCEPTED = 0
@@ -92,7 +112,8 @@ EV_LOAD = 13                 # 3, applied load in the cup frame, N (forcing chan
 EV_OMEGA = 16                # 3, head angular velocity, rad/s (forcing channels 3-5)
 EV_PENETRATION = 19          # delta = |p| - c, m (negative: free flight)
 EV_PENETRATION_RATE = 20     # d delta / dt = v . n, m/s
-N_EV = 21
+EV_STEM_ACCELERATION = 21    # 3, m/s^2 (zero with a rigid stem)
+N_EV = 24
 
 # --- output sample row ---------------------------------------------------------------------
 OUT_POSITION = 0
@@ -102,4 +123,6 @@ OUT_MOMENT = OUT_EV + N_EV   # 3, moment the femur supplies, N m
 OUT_CONTACT_RADIUS = OUT_MOMENT + 3
 OUT_CONTACT_PRESSURE = OUT_CONTACT_RADIUS + 1
 OUT_IMPACT_VELOCITY = OUT_CONTACT_PRESSURE + 1
-N_OUT = OUT_IMPACT_VELOCITY + 1
+OUT_STEM_POSITION = OUT_IMPACT_VELOCITY + 1   # 3 (zero with a rigid stem)
+OUT_STEM_VELOCITY = OUT_STEM_POSITION + 3     # 3
+N_OUT = OUT_STEM_VELOCITY + 3

@@ -4,7 +4,7 @@ With the load F and the head's angular velocity Omega frozen, the head centre ca
 (p_dot = 0) where the contact force balances the net load: the normal force along -n
 and the friction force along -v_t with v_t = R_b Omega x n. The normal is then tilted
 from the load by the friction angle atan(mu). ``steady_sliding_state`` finds that point;
-``jacobian`` is the exact 6x6 derivative of the state equation (eq. 31 with the support
+``jacobian`` is the exact 6x6 (12x12 with a compliant stem) derivative of the state equation (eq. 31 with the support
 damping) at any state, from which the eigenvalues give the growth rate and frequency of
 small vibrations about the equilibrium (a complex-eigenvalue stability analysis).
 
@@ -28,10 +28,15 @@ NOT_CONVERGED = -2
 
 
 @kernel
-def steady_sliding_state(load, omega, model, y):
-    """Write into ``y`` (6) the steady-sliding equilibrium under the frozen ``load`` (N,
-    cup frame; gravity is added here) and ``omega`` (rad/s). Returns the iterations used,
-    NO_LOAD when there is no net load (the head floats), or NOT_CONVERGED.
+def steady_sliding_state(load, omega, model, stem, y):
+    """Write into ``y`` (6, or 12 with a compliant ``stem``) the steady-sliding equilibrium
+    under the frozen ``load`` (N, cup frame; gravity is added here) and ``omega`` (rad/s).
+    Returns the iterations used, NO_LOAD when there is no net load (the head floats), or
+    NOT_CONVERGED.
+
+    With a compliant stem the contact carries the load less the weight of head and stem
+    body, and the stem body rests where its spring carries the load less its own weight,
+    x_s = p + K_s^-1 (F - m_s g).
 
     Fixed-point iteration on the unit normal: with sliding direction u(n) and
     mu = mu(R_b |Omega x n|), the balance F = F_n (n + mu u) with u perpendicular to n
@@ -43,11 +48,13 @@ def steady_sliding_state(load, omega, model, y):
     is no steady *sliding* state, only a stuck one.
     """
     m = model[L.MASS_KG]
+    if stem is not None:
+        m += stem[L.STEM_MASS_KG]
     fx = load[0]
     fy = load[1]
     fz = load[2] - m * model[L.GRAVITY_M_S2]
     f = math.sqrt(fx * fx + fy * fy + fz * fz)
-    for i in range(6):
+    for i in range(y.shape[0]):
         y[i] = 0.0
     if f == 0.0:
         return NO_LOAD
@@ -80,15 +87,27 @@ def steady_sliding_state(load, omega, model, y):
     y[0] = r * nx
     y[1] = r * ny
     y[2] = r * nz
+    if stem is not None:
+        c = L.STEM_COMPLIANCE_M_N
+        sz = load[2] - stem[L.STEM_MASS_KG] * model[L.GRAVITY_M_S2]
+        for i in range(3):
+            y[L.Y_STEM_POSITION + i] = y[i] + (stem[c + 3 * i] * load[0] + stem[c + 3 * i + 1] * load[1]
+                                               + stem[c + 3 * i + 2] * sz)
     return used
 
 
 @kernel
-def jacobian(y, load, omega, impact_velocity, model, jac):
-    """d(y_dot)/dy (6x6, into ``jac``) of the state equation at ``y`` with the load and
-    angular velocity frozen (so the load itself does not depend on y)."""
-    for i in range(6):
-        for j in range(6):
+def jacobian(y, load, omega, impact_velocity, model, stem, jac):
+    """d(y_dot)/dy (6x6, or 12x12 with a compliant ``stem``, into ``jac``) of the state
+    equation at ``y`` with the load and angular velocity frozen (so the load itself does not
+    depend on y).
+
+    The stem's spring-damper S = K_s (x_s - p) + C_s (v_s - v) adds -K_s/m_h, -C_s/m_h on
+    the head's own blocks, +K_s/m_h, +C_s/m_h coupling it to the stem body, and the stem
+    body's rows (K_s (p - x_s) + C_s (v - v_s)) / m_s."""
+    n = y.shape[0]
+    for i in range(n):
+        for j in range(n):
             jac[i, j] = 0.0
     for i in range(3):
         jac[i, 3 + i] = 1.0
@@ -96,9 +115,24 @@ def jacobian(y, load, omega, impact_velocity, model, jac):
     c_support = model[L.SUPPORT_DAMPING_N_S_M]
     for i in range(3):
         jac[3 + i, 3 + i] = -c_support / m
+    if stem is not None:
+        ms = stem[L.STEM_MASS_KG]
+        for i in range(3):
+            jac[L.Y_STEM_POSITION + i, L.Y_STEM_VELOCITY + i] = 1.0
+            for j in range(3):
+                k = stem[L.STEM_STIFFNESS_N_M + 3 * i + j]
+                c = stem[L.STEM_DAMPING_N_S_M + 3 * i + j]
+                jac[3 + i, j] -= k / m
+                jac[3 + i, 3 + j] -= c / m
+                jac[3 + i, L.Y_STEM_POSITION + j] = k / m
+                jac[3 + i, L.Y_STEM_VELOCITY + j] = c / m
+                jac[L.Y_STEM_VELOCITY + i, j] = k / ms
+                jac[L.Y_STEM_VELOCITY + i, 3 + j] = c / ms
+                jac[L.Y_STEM_VELOCITY + i, L.Y_STEM_POSITION + j] = -k / ms
+                jac[L.Y_STEM_VELOCITY + i, L.Y_STEM_VELOCITY + j] = -c / ms
 
     p = y[:3]
-    v = y[3:]
+    v = y[3:6]
     r = math.sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2])
     delta = r - model[L.CLEARANCE_M]
     if r == 0.0 or delta <= 0.0:
@@ -149,5 +183,5 @@ def jacobian(y, load, omega, impact_velocity, model, jac):
 
     for i in range(3):
         for j in range(3):
-            jac[3 + i, j] = (dnormal_dp[i, j] + dfric_dp[i, j]) / m
+            jac[3 + i, j] += (dnormal_dp[i, j] + dfric_dp[i, j]) / m
             jac[3 + i, 3 + j] += (dnormal_dv[i, j] + dfric_dv[i, j]) / m

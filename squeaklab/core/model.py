@@ -77,9 +77,52 @@ def normal_force(penetration_m, penetration_rate_m_s, impact_velocity_m_s, model
     return force if force > 0.0 else 0.0  # a dissipative law must not pull the bodies together
 
 
+@inline_kernel
+def stem_coupling(y, model, stem, ev):
+    """Turn the rigid-stem record ``ev`` that ``evaluate`` wrote into the compliant one: the
+    load now acts on the stem body, and the head is driven by the stem's spring-damper
+    S = K_s (x_s - p) + C_s (v_s - v) instead, so its acceleration changes by (S - F) / m_h.
+
+    The stem body's position x_s is where the head centre would sit with the spring
+    unstretched: the spring carries the load when x_s - p = K_s^-1 (F - m_s g)."""
+    k = L.STEM_STIFFNESS_N_M
+    c = L.STEM_DAMPING_N_S_M
+    ex = y[L.Y_STEM_POSITION] - y[0]
+    ey = y[L.Y_STEM_POSITION + 1] - y[1]
+    ez = y[L.Y_STEM_POSITION + 2] - y[2]
+    ux = y[L.Y_STEM_VELOCITY] - y[3]
+    uy = y[L.Y_STEM_VELOCITY + 1] - y[4]
+    uz = y[L.Y_STEM_VELOCITY + 2] - y[5]
+    inv_m = 1.0 / model[L.MASS_KG]
+    inv_ms = 1.0 / stem[L.STEM_MASS_KG]
+    for i in range(3):
+        row = 3 * i
+        spring = (stem[k + row] * ex + stem[k + row + 1] * ey + stem[k + row + 2] * ez
+                  + stem[c + row] * ux + stem[c + row + 1] * uy + stem[c + row + 2] * uz)
+        load = ev[L.EV_LOAD + i]
+        ev[L.EV_ACCELERATION + i] += (spring - load) * inv_m
+        ev[L.EV_STEM_ACCELERATION + i] = (load - spring) * inv_ms
+    ev[L.EV_STEM_ACCELERATION + 2] -= model[L.GRAVITY_M_S2]
+
+
+@inline_kernel
+def state_size(stem):
+    """Entries of the model's state y: 6 (the head) or 12 (head and stem body); a constant
+    of each compiled version (``stem`` is None or an array)."""
+    if stem is None:
+        return L.N_Y_RIGID
+    return L.N_Y_COMPLIANT
+
+
 @kernel
-def evaluate(t, y, impact_velocity_m_s, model, table, knots_per_s, ev):
-    """Evaluate the model at state ``y = [p, p_dot]``, writing the record ``ev`` (layout.EV_*)."""
+def evaluate(t, y, impact_velocity_m_s, model, stem, table, knots_per_s, ev):
+    """Evaluate the model at state ``y`` (layout.Y_*: the head's p and p_dot, then the stem
+    body's with a compliant stem), writing the record ``ev`` (layout.EV_*).
+
+    ``stem`` is None for a rigid stem (the stem entries of ``ev`` are then left as they
+    are) or the compliant stem's array (layout.STEM_*). numba compiles one version for
+    each and prunes the stem code from the rigid one: a run-time branch on the model, or an
+    inlined wrapper around this function, made the rigid integration 25-35 % slower."""
     eval_forcing(t, table, knots_per_s, ev, L.EV_LOAD)  # load (3) and omega (3), contiguous in ev
     px, py, pz = y[0], y[1], y[2]
     vx, vy, vz = y[3], y[4], y[5]
@@ -127,15 +170,25 @@ def evaluate(t, y, impact_velocity_m_s, model, table, knots_per_s, ev):
     ev[L.EV_NORMAL + 2] = nz
     ev[L.EV_PENETRATION] = penetration
     ev[L.EV_PENETRATION_RATE] = penetration_rate
+    if stem is not None:
+        stem_coupling(y, model, stem, ev)
 
 
 @kernel
-def write_sample(t, y, impact_velocity_m_s, model, table, knots_per_s, row):
+def write_sample(t, y, impact_velocity_m_s, model, stem, table, knots_per_s, row):
     """Fill one output row (layout.OUT_*): state, model record, moment and Hertz stress."""
     for i in range(6):
         row[L.OUT_POSITION + i] = y[i]
     ev = row[L.OUT_EV:L.OUT_EV + L.N_EV]
-    evaluate(t, y, impact_velocity_m_s, model, table, knots_per_s, ev)
+    evaluate(t, y, impact_velocity_m_s, model, stem, table, knots_per_s, ev)
+    for i in range(3):
+        if stem is None:
+            row[L.OUT_STEM_POSITION + i] = 0.0
+            row[L.OUT_STEM_VELOCITY + i] = 0.0
+            ev[L.EV_STEM_ACCELERATION + i] = 0.0
+        else:
+            row[L.OUT_STEM_POSITION + i] = y[L.Y_STEM_POSITION + i]
+            row[L.OUT_STEM_VELOCITY + i] = y[L.Y_STEM_VELOCITY + i]
 
     # eq. 25, as the moment the femur supplies: I * d(omega)/dt minus the friction moment
     # about the head centre (R_b n x F_friction, friction acting on the head).

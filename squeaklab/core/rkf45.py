@@ -19,7 +19,7 @@ import math
 import numpy as np
 from . import layout as L
 from .jit import inline_kernel, kernel
-from .model import evaluate, write_sample
+from .model import evaluate, state_size, write_sample
 
 # Fehlberg (1969), formula 2 of table III.
 RKF45_C = np.array([0.0, 1 / 4, 3 / 8, 12 / 13, 1.0, 1 / 2])
@@ -47,10 +47,14 @@ OVERSHOOT_NORM = 32.0        # the error norm charged to such a step: the contro
 
 
 @inline_kernel
-def _derivative(y, ev, dydt):
+def _derivative(y, ev, stem, dydt):
     for i in range(3):
         dydt[i] = y[3 + i]
         dydt[3 + i] = ev[L.EV_ACCELERATION + i]
+    if stem is not None:
+        for i in range(3):
+            dydt[L.Y_STEM_POSITION + i] = y[L.Y_STEM_VELOCITY + i]
+            dydt[L.Y_STEM_VELOCITY + i] = ev[L.EV_STEM_ACCELERATION + i]
 
 
 @inline_kernel
@@ -59,7 +63,7 @@ def _penetration(y, clearance_m):
 
 
 @kernel
-def rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, table, knots_per_s,
+def rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, stem, table, knots_per_s,
             track_penetration):
     """One embedded step from (t, y) with k[0] = f(t, y) already set.
 
@@ -78,8 +82,8 @@ def rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, table, 
             y_stage[i] = y[i] + h * acc
         if track_penetration:
             deepest = max(deepest, _penetration(y_stage, model[L.CLEARANCE_M]))
-        evaluate(t + RKF45_C[s] * h, y_stage, impact_velocity, model, table, knots_per_s, ev)
-        _derivative(y_stage, ev, k[s])
+        evaluate(t + RKF45_C[s] * h, y_stage, impact_velocity, model, stem, table, knots_per_s, ev)
+        _derivative(y_stage, ev, stem, k[s])
     for i in range(n):
         acc = 0.0
         e = 0.0
@@ -105,6 +109,7 @@ def hermite(theta, h, y0, f0, y1, f1, out):
 
 @kernel
 def _error_norm(y, y_new, err, settings):
+    """RMS of the scaled error of the head's six entries (layout.Y_*)."""
     rtol = settings[L.SET_RTOL]
     total = 0.0
     for i in range(6):
@@ -113,6 +118,22 @@ def _error_norm(y, y_new, err, settings):
         q = err[i] / scale
         total += q * q
     return math.sqrt(total / 6.0)
+
+
+@kernel
+def _error_norm_with_stem(head_norm, y, y_new, err, settings):
+    """The RMS over all twelve entries, from the head's RMS and the stem body's six.
+
+    Kept apart from ``_error_norm``, which stays the head's own: the rigid integration is
+    compiled without this one."""
+    rtol = settings[L.SET_RTOL]
+    total = 6.0 * head_norm * head_norm
+    for i in range(6, 12):
+        atol = settings[L.SET_ATOL_POSITION] if i < 9 else settings[L.SET_ATOL_VELOCITY]
+        scale = atol + rtol * max(abs(y[i]), abs(y_new[i]))
+        q = err[i] / scale
+        total += q * q
+    return math.sqrt(total / 12.0)
 
 
 @inline_kernel
@@ -159,7 +180,7 @@ def _onset_fraction(h, y, f0, y1, f1, clearance, y_interp):
 
 
 @kernel
-def _write_samples(t, t_new, h_step, y, k, y_new, f_new, impact_velocity, model, table,
+def _write_samples(t, t_new, h_step, y, k, y_new, f_new, impact_velocity, model, stem, table,
                    knots_per_s, counters, out, t_first_sample, sample_rate_hz, y_interp):
     """Every output sample in (t, t_new], from this step's interpolant (f(t, y) is k[0];
     the row view is only taken when a sample is due: most steps write none)."""
@@ -170,7 +191,7 @@ def _write_samples(t, t_new, h_step, y, k, y_new, f_new, impact_velocity, model,
         if t_k > t_new:
             break
         hermite((t_k - t) / h_step, h_step, y, k[0], y_new, f_new, y_interp)
-        write_sample(t_k, y_interp, impact_velocity, model, table, knots_per_s, out[idx])
+        write_sample(t_k, y_interp, impact_velocity, model, stem, table, knots_per_s, out[idx])
         counters[L.COUNT_NEXT_SAMPLE] = idx + 1
 
 
@@ -195,7 +216,7 @@ def _start_contact(t, y, model, counters, onsets):
 
 
 @kernel
-def integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s, settings,
+def integrate(state, counters, onsets, t_stop, t_end, model, stem, table, knots_per_s, settings,
               out, t_first_sample, sample_rate_hz):
     """Advance ``state`` (layout.STATE_*) until ``t_stop`` (a progress checkpoint) or
     ``t_end`` (the end of the run), writing every output sample on the way.
@@ -206,16 +227,17 @@ def integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s,
     (rows of layout.ONSET_*) logs the first contact onsets. Returns nothing: on failure
     the status says why and ``state`` holds the last accepted point.
     """
-    y = np.empty(6)
-    y_new = np.empty(6)
-    y_stage = np.empty(6)
-    err = np.empty(6)
-    k = np.empty((N_STAGES, 6))
-    f_new = np.empty(6)
+    n = state_size(stem)
+    y = np.empty(n)
+    y_new = np.empty(n)
+    y_stage = np.empty(n)
+    err = np.empty(n)
+    k = np.empty((N_STAGES, n))
+    f_new = np.empty(n)
     ev = np.empty(L.N_EV)
 
     t = state[L.STATE_T]
-    for i in range(6):
+    for i in range(n):
         y[i] = state[L.STATE_Y + i]
     h = state[L.STATE_H]
     impact_velocity = state[L.STATE_IMPACT_VELOCITY]
@@ -224,10 +246,10 @@ def integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s,
     min_step = settings[L.SET_MIN_STEP_S]
 
     if counters[L.COUNT_NEXT_SAMPLE] == 0 and out.shape[0] > 0:   # the initial state is sample 0
-        write_sample(t, y, impact_velocity, model, table, knots_per_s, out[0])
+        write_sample(t, y, impact_velocity, model, stem, table, knots_per_s, out[0])
         counters[L.COUNT_NEXT_SAMPLE] = 1
-    evaluate(t, y, impact_velocity, model, table, knots_per_s, ev)
-    _derivative(y, ev, k[0])
+    evaluate(t, y, impact_velocity, model, stem, table, knots_per_s, ev)
+    _derivative(y, ev, stem, k[0])
     previous_rejected = False
     status = L.STATUS_RUNNING
 
@@ -237,9 +259,11 @@ def integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s,
             break
         h, last = _step_length(t, h, t_end, max_step)
         free_flight = _penetration(y, clearance) <= 0.0
-        deepest = rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, table,
+        deepest = rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, stem, table,
                           knots_per_s, free_flight)
         norm = _error_norm(y, y_new, err, settings)
+        if stem is not None:
+            norm = _error_norm_with_stem(norm, y, y_new, err, settings)
         if free_flight and deepest > ONSET_OVERSHOOT_M and norm <= 1.0:
             norm = OVERSHOOT_NORM   # reached too deep into the cup: retry shorter
         if not (norm <= 1.0):
@@ -252,8 +276,8 @@ def integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s,
             continue
 
         t_new = t_end if last else t + h
-        evaluate(t_new, y_new, impact_velocity, model, table, knots_per_s, ev)
-        _derivative(y_new, ev, f_new)
+        evaluate(t_new, y_new, impact_velocity, model, stem, table, knots_per_s, ev)
+        _derivative(y_new, ev, stem, f_new)
         h_step = t_new - t
         onset = free_flight and _penetration(y_new, clearance) > 0.0
         if onset:
@@ -261,36 +285,36 @@ def integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s,
             # onset. Locate the onset on it, then redo the step up to there: that part is
             # free flight, so the state at the onset (and delta-dot(-)) comes out right.
             h_step *= _onset_fraction(h_step, y, k[0], y_new, f_new, clearance, y_stage)
-            rk_step(t, y, h_step, k, y_new, y_stage, err, ev, impact_velocity, model, table,
+            rk_step(t, y, h_step, k, y_new, y_stage, err, ev, impact_velocity, model, stem, table,
                     knots_per_s, False)
             t_new = t + h_step
-            evaluate(t_new, y_new, impact_velocity, model, table, knots_per_s, ev)
-            _derivative(y_new, ev, f_new)
+            evaluate(t_new, y_new, impact_velocity, model, stem, table, knots_per_s, ev)
+            _derivative(y_new, ev, stem, f_new)
             last = False
             onset = _penetration(y_new, clearance) > 0.0
 
         if t_first_sample + counters[L.COUNT_NEXT_SAMPLE] / sample_rate_hz <= t_new:
             # most steps are far shorter than the sample interval: test before the call
-            _write_samples(t, t_new, h_step, y, k, y_new, f_new, impact_velocity, model, table,
+            _write_samples(t, t_new, h_step, y, k, y_new, f_new, impact_velocity, model, stem, table,
                            knots_per_s, counters, out, t_first_sample, sample_rate_hz, y_stage)
         counters[L.COUNT_ACCEPTED] += 1
         t = t_end if last else t_new
-        for i in range(6):
+        for i in range(n):
             y[i] = y_new[i]
             k[0, i] = f_new[i]
         if not last:  # a step shortened to land on t_end says nothing about the next one
             h = _grown_step(h, norm, previous_rejected)
         if onset:
             impact_velocity, h_contact = _start_contact(t, y, model, counters, onsets)
-            evaluate(t, y, impact_velocity, model, table, knots_per_s, ev)
-            _derivative(y, ev, k[0])
+            evaluate(t, y, impact_velocity, model, stem, table, knots_per_s, ev)
+            _derivative(y, ev, stem, k[0])
             h = min(h, h_contact)
         previous_rejected = False
 
     if status == L.STATUS_RUNNING and t >= t_end:
         status = L.STATUS_DONE
     state[L.STATE_T] = t
-    for i in range(6):
+    for i in range(n):
         state[L.STATE_Y + i] = y[i]
     state[L.STATE_H] = h
     state[L.STATE_IMPACT_VELOCITY] = impact_velocity
@@ -298,8 +322,8 @@ def integrate(state, counters, onsets, t_stop, t_end, model, table, knots_per_s,
 
 
 @kernel
-def derivative(t, y, impact_velocity, model, table, knots_per_s, dydt):
+def derivative(t, y, impact_velocity, model, stem, table, knots_per_s, dydt):
     """f(t, y) of the state equation (eq. 31), for cross-checks against other solvers."""
     ev = np.empty(L.N_EV)
-    evaluate(t, y, impact_velocity, model, table, knots_per_s, ev)
-    _derivative(y, ev, dydt)
+    evaluate(t, y, impact_velocity, model, stem, table, knots_per_s, ev)
+    _derivative(y, ev, stem, dydt)

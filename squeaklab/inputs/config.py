@@ -25,7 +25,7 @@ from ..core.layout import CONTACT_CODES, FRICTION_CODES
 from ..base.errors import ConfigError, ParameterError, SqueaklabError, name, shown
 from .materials import MATERIALS
 
-FLOAT, INT, STR = "number", "whole number", "string"
+FLOAT, INT, STR, VECTOR = "number", "whole number", "string", "3-vector"
 MAX_CONFIG_BYTES = 1 * 2**20
 
 
@@ -49,6 +49,8 @@ class Field:
 
     @property
     def allowed(self) -> str:
+        if self.kind == VECTOR:
+            return "must be three finite numbers [x, y, z], not all zero"
         if self.choices:
             return f"must be one of {', '.join(map(str, self.choices))}"
         if self.low is None:
@@ -77,9 +79,14 @@ def _s(section, key, default, doc, choices=()):
     return Field(section, key, STR, default, doc, choices=tuple(choices))
 
 
+def _v(section, key, default, doc):
+    return Field(section, key, VECTOR, tuple(default), doc)
+
+
 CONTACT_MODELS = tuple(CONTACT_CODES)
 FRICTION_LAWS = tuple(FRICTION_CODES)
 GAIT_PRESETS = ("iso14242-1", "walking")
+STEM_MODELS = ("rigid", "compliant")
 
 SCHEMA: tuple[Field, ...] = (
     # [implant]
@@ -126,6 +133,23 @@ SCHEMA: tuple[Field, ...] = (
        "viscous damping of the head centre's motion relative to the cup, standing for the "
        "dissipation of stem, bone and soft tissue (our extension; 0 = the model of Askari et al. 2014)",
        0.0, 1e6, "N s/m"),
+    # [stem]
+    _s("stem", "model", "rigid",
+       "rigid: the head carries the gait load itself (the model of Askari et al. 2014); "
+       "compliant: the load acts on a stem body joined to the head by a spring-damper", STEM_MODELS),
+    _f("stem", "mass_kg", 0.4, "effective mass m_s of the stem-femur body that carries the load "
+       "to the head (from a modal analysis or the driving-point response at the head)", 0.01, 20.0, "kg"),
+    _v("stem", "axis", (0.0, 0.0, 1.0), "the stem's axial direction a_1 in the cup frame (normalised)"),
+    _v("stem", "bending_axis", (1.0, 0.0, 0.0),
+       "first bending direction a_2 (its part along axis is removed; the second is axis x bending_axis)"),
+    _f("stem", "axial_frequency_Hz", 8000.0, "axial natural frequency f_1 of the stem body on its "
+       "spring with the head held fixed: k_1 = m_s (2 pi f_1)^2", 100.0, 1e7, "Hz"),
+    _f("stem", "bending_frequency_1_Hz", 2000.0, "natural frequency along bending_axis, head held fixed",
+       100.0, 1e7, "Hz"),
+    _f("stem", "bending_frequency_2_Hz", 2200.0,
+       "natural frequency along axis x bending_axis, head held fixed", 100.0, 1e7, "Hz"),
+    _f("stem", "damping_ratio", 0.02, "modal damping ratio zeta of the three stem directions: "
+       "c_i = 2 zeta m_s (2 pi f_i)", 0.0, 2.0),
     # [gait]
     _s("gait", "preset", "iso14242-1", "embedded gait cycle", GAIT_PRESETS),
     _s("gait", "file", "",
@@ -185,7 +209,21 @@ def suggest_key(key: str) -> str:
     return f"; did you mean {section}.{close[0]}?" if close else f"; [{section}] has {', '.join(keys)}"
 
 
+def _coerce_vector(field: Field, value) -> tuple[float, float, float]:
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 3:
+        raise ConfigError(field.name, value, field.allowed)
+    try:
+        vector = tuple(float(v) for v in value if not isinstance(v, bool))
+    except (TypeError, ValueError, OverflowError):
+        raise ConfigError(field.name, value, field.allowed) from None
+    if len(vector) != 3 or not all(math.isfinite(v) for v in vector) or not any(vector):
+        raise ConfigError(field.name, value, field.allowed)
+    return vector
+
+
 def _coerce(field: Field, value):
+    if field.kind == VECTOR:
+        return _coerce_vector(field, value)
     if field.kind in (FLOAT, INT):
         if isinstance(value, bool) or not isinstance(value, numbers.Real):
             raise ConfigError(field.name, value, f"{field.allowed}, not a {type(value).__name__}")
@@ -266,7 +304,7 @@ class _ConfigSection:
     """Behaviour shared by the generated section classes (``Config.implant`` etc.)."""
 
     def as_dict(self) -> dict:
-        return dict(self.__dict__)
+        return {k: list(v) if isinstance(v, tuple) else v for k, v in self.__dict__.items()}
 
 
 def _section_class(section: str) -> type:
@@ -288,8 +326,10 @@ class _ConfigBase:
         return {section: getattr(self, section).as_dict() for section in SECTIONS}
 
     def identity(self) -> dict:
-        """The part that determines the result (no run-only sections): what sweeps hash."""
-        return {s: getattr(self, s).as_dict() for s in SECTIONS if s not in RUN_ONLY_SECTIONS}
+        """The part that determines the result (no run-only sections, and no [stem] while the
+        stem is rigid, where its keys do nothing): what sweeps hash."""
+        return {s: getattr(self, s).as_dict() for s in SECTIONS if s not in RUN_ONLY_SECTIONS
+                and not (s == "stem" and self.stem.model == "rigid")}
 
     def with_values(self, changes: Mapping[str, Any]) -> "Config":
         """This config with some ``section.key`` values changed, validated again. Values that
@@ -359,6 +399,13 @@ def _derive_and_cross_check(cfg: dict) -> None:
             imp[key] = getattr(material, key)
     if imp["head_mass_kg"] is None:
         imp["head_mass_kg"] = imp["density_kg_m3"] * 4.0 / 3.0 * math.pi * imp["head_radius_m"] ** 3
+    stem = cfg["stem"]
+    axis = math.sqrt(sum(v * v for v in stem["axis"]))
+    along = sum(a * b for a, b in zip(stem["axis"], stem["bending_axis"])) / axis
+    bending = math.sqrt(max(0.0, sum(b * b for b in stem["bending_axis"]) - along * along))
+    if bending <= 1e-6 * math.sqrt(sum(b * b for b in stem["bending_axis"])):
+        raise ConfigError("stem.bending_axis", list(stem["bending_axis"]),
+                          f"must not be parallel to stem.axis = {list(stem['axis'])}")
     fr = cfg["friction"]
     if fr["law"] == "stribeck" and fr["static"] < fr["dynamic"]:
         raise ConfigError("friction.static", fr["static"],
@@ -383,6 +430,8 @@ def argument(param: str, value, kind: str = FLOAT, low: float | None = None, hig
 
 
 def _toml_value(value) -> str:
+    if isinstance(value, (tuple, list)):
+        return "[" + ", ".join(_toml_value(float(v)) for v in value) + "]"
     if isinstance(value, str):
         return f'"{value}"'
     if isinstance(value, float):

@@ -52,6 +52,35 @@ def derive(cfg) -> Derived:
                    effective_radius_m=rb * rc / (rc - rb), effective_modulus_Pa=1.0 / (2.0 * sigma))
 
 
+@dataclass(frozen=True)
+class StemMatrices:
+    """The compliant stem's spring-damper in the cup frame, from its principal directions
+    (axis, bending_axis, axis x bending_axis) and natural frequencies with the head held fixed."""
+    directions: np.ndarray            # rows: a_1 (axial), a_2, a_3 (bending), unit vectors
+    frequencies_Hz: np.ndarray        # f_1, f_2, f_3
+    stiffness_N_m: np.ndarray         # K_s = m_s sum_i (2 pi f_i)^2 a_i a_i^T
+    damping_N_s_m: np.ndarray         # C_s = 2 zeta m_s sum_i (2 pi f_i) a_i a_i^T
+    compliance_m_N: np.ndarray        # K_s^-1
+
+
+def stem_matrices(cfg) -> StemMatrices:
+    """K_s, C_s and K_s^-1 of the ``[stem]`` section (whatever its model)."""
+    stem = cfg.stem
+    axial = np.asarray(stem.axis, dtype=float)
+    axial = axial / np.linalg.norm(axial)
+    bending = np.asarray(stem.bending_axis, dtype=float)
+    bending = bending - (bending @ axial) * axial
+    bending = bending / np.linalg.norm(bending)
+    directions = np.vstack([axial, bending, np.cross(axial, bending)])
+    frequencies = np.array([stem.axial_frequency_Hz, stem.bending_frequency_1_Hz, stem.bending_frequency_2_Hz])
+    omega = 2.0 * math.pi * frequencies
+    outer = np.einsum("ij,ik->ijk", directions, directions)
+    m = stem.mass_kg
+    return StemMatrices(directions, frequencies, np.einsum("i,ijk->jk", m * omega ** 2, outer),
+                        np.einsum("i,ijk->jk", 2.0 * stem.damping_ratio * m * omega, outer),
+                        np.einsum("i,ijk->jk", 1.0 / (m * omega ** 2), outer))
+
+
 def model_vector(cfg, derived: Derived | None = None) -> np.ndarray:
     """Pack a resolved ``Config`` (and its ``Derived``, computed when not given) into the
     core's parameter array (core.layout)."""
@@ -75,6 +104,25 @@ def model_vector(cfg, derived: Derived | None = None) -> np.ndarray:
     model[L.EFFECTIVE_MODULUS_PA] = d.effective_modulus_Pa
     model[L.SUPPORT_DAMPING_N_S_M] = cfg.support.damping_N_s_m
     return model
+
+
+def stem_vector(cfg) -> np.ndarray | None:
+    """The core's stem array (core.layout STEM_*) for a compliant stem, None for a rigid one."""
+    if cfg.stem.model != "compliant":
+        return None
+    matrices = stem_matrices(cfg)
+    stem = np.zeros(L.N_STEM)
+    stem[L.STEM_MASS_KG] = cfg.stem.mass_kg
+    stem[L.STEM_STIFFNESS_N_M:L.STEM_STIFFNESS_N_M + 9] = matrices.stiffness_N_m.ravel()
+    stem[L.STEM_DAMPING_N_S_M:L.STEM_DAMPING_N_S_M + 9] = matrices.damping_N_s_m.ravel()
+    stem[L.STEM_COMPLIANCE_M_N:L.STEM_COMPLIANCE_M_N + 9] = matrices.compliance_m_N.ravel()
+    return stem
+
+
+def supported_mass_kg(cfg, derived: Derived) -> float:
+    """The mass whose weight the contact carries at rest: the head's, plus the stem body's
+    when it is compliant (with a rigid stem the gait load already includes it)."""
+    return derived.head_mass_kg + (cfg.stem.mass_kg if cfg.stem.model == "compliant" else 0.0)
 
 
 def dynamic_to_static_ratio(cfg) -> float:

@@ -29,7 +29,7 @@ from ..core import layout as L
 from ..core.linear import NO_LOAD
 from ..base.errors import ParameterError, SqueaklabError
 from ..inputs.gait import Gait, gait_from_config
-from ..inputs.parameters import derive, dynamic_to_static_ratio, model_vector
+from ..inputs.parameters import derive, dynamic_to_static_ratio, model_vector, stem_vector, supported_mass_kg
 
 DEFAULT_POINTS = 500
 # a mode that grows by e within 100 ms or faster is self-excited (see StabilityMap.self_excited)
@@ -73,6 +73,7 @@ class StabilityMap:
     pendulum_frequency_Hz: np.ndarray
     settings: dict = field(default_factory=dict)
     slope_free_growth_rate_1_s: np.ndarray | None = None   # the growth with mu'(v) set to 0
+    coupled_modes_Hz: np.ndarray | None = None   # (N, 2): at mode coupling, the frictionless pair
 
     @property
     def self_excited(self) -> np.ndarray:
@@ -241,50 +242,110 @@ def _without_slope(model: np.ndarray, mu: float) -> np.ndarray:
     return flat
 
 
-def linear_map(cfg, t, load, omega, impact, settings: dict, *, mechanism: bool = True) -> StabilityMap:
-    """The map at instants ``t`` under frozen ``load`` (N, 3), ``omega`` (N, 3) and delta-dot(-)
-    ``impact`` (N,); with ``mechanism``, also the growth with the friction slope removed."""
+@dataclass
+class Linearisation:
+    """Steady-sliding equilibria and their Jacobians at N instants (state size 6, or 12 with
+    a compliant stem)."""
+    equilibria: np.ndarray          # (N, n)
+    jacobians: np.ndarray           # (N, n, n)
+    in_contact: np.ndarray          # (N,) bool
+    sticking: np.ndarray            # (N,) bool: no steady sliding exists
+    model: np.ndarray
+    stem: np.ndarray | None
+
+    def jacobians_with(self, model: np.ndarray, load, omega, impact) -> np.ndarray:
+        """The Jacobians at the same equilibria under another parameter vector (the friction
+        law changed: the slope removed, or friction switched off)."""
+        from .. import core
+
+        out = np.zeros_like(self.jacobians)
+        for i in np.flatnonzero(self.in_contact):
+            core.jacobian(self.equilibria[i], load[i], omega[i], float(impact[i]), model, self.stem, out[i])
+        return out
+
+
+def linearise(cfg, load, omega, impact) -> Linearisation:
+    """The steady-sliding equilibrium and the analytic Jacobian at each row of frozen ``load``
+    (N, 3), ``omega`` (N, 3) and delta-dot(-) ``impact`` (N,)."""
     from .. import core
 
-    d = derive(cfg)
-    model = model_vector(cfg, d)
-    equilibria = np.zeros((t.size, 6))
-    jacobians = np.zeros((t.size, 6, 6))
-    in_contact = np.zeros(t.size, dtype=bool)
-    sticking = np.zeros(t.size, dtype=bool)
-    for i in range(t.size):
-        used = core.steady_sliding_state(load[i], omega[i], model, equilibria[i])
+    model, stem = model_vector(cfg), stem_vector(cfg)
+    count = load.shape[0]
+    n = L.N_Y_RIGID if stem is None else L.N_Y_COMPLIANT
+    equilibria = np.zeros((count, n))
+    jacobians = np.zeros((count, n, n))
+    in_contact = np.zeros(count, dtype=bool)
+    sticking = np.zeros(count, dtype=bool)
+    for i in range(count):
+        used = core.steady_sliding_state(load[i], omega[i], model, stem, equilibria[i])
         if used < 0:        # no net load (the head floats), or no steady sliding (it sticks)
             sticking[i] = used != NO_LOAD
             equilibria[i] = 0.0
             continue
-        core.jacobian(equilibria[i], load[i], omega[i], float(impact[i]), model, jacobians[i])
+        core.jacobian(equilibria[i], load[i], omega[i], float(impact[i]), model, stem, jacobians[i])
         in_contact[i] = True
+    return Linearisation(equilibria, jacobians, in_contact, sticking, model, stem)
 
+
+def frictionless(model: np.ndarray) -> np.ndarray:
+    """The model with friction switched off (the modes that friction couples)."""
+    free = model.copy()
+    free[L.FRICTION_LAW] = L.FRICTION_NONE
+    return free
+
+
+def _nearest_pair_Hz(frequencies_Hz: np.ndarray, target_Hz: float) -> tuple[float, float]:
+    """The two frequencies nearest to ``target_Hz``, lower first."""
+    nearest = np.sort(frequencies_Hz[np.argsort(np.abs(frequencies_Hz - target_Hz))[:2]])
+    return float(nearest[0]), float(nearest[1])
+
+
+def modal_frequencies_Hz(jacobian: np.ndarray) -> np.ndarray:
+    """The oscillatory modes' frequencies (Im lambda / 2 pi > 0), ascending."""
+    values = np.linalg.eigvals(jacobian)
+    return np.sort(values.imag[values.imag > 1e-9 * np.abs(values)] / (2 * math.pi))
+
+
+def linear_map(cfg, t, load, omega, impact, settings: dict, *, mechanism: bool = True) -> StabilityMap:
+    """The map at instants ``t`` under frozen ``load`` (N, 3), ``omega`` (N, 3) and delta-dot(-)
+    ``impact`` (N,); with ``mechanism``, also the growth with the friction slope removed and,
+    where that still grows (mode coupling), the frictionless pair of modes nearest to it."""
+    from .. import core
+
+    d = derive(cfg)
+    lin = linearise(cfg, load, omega, impact)
+    equilibria, in_contact = lin.equilibria, lin.in_contact
     r = np.linalg.norm(equilibria[:, :3], axis=1)
     normals = np.divide(equilibria[:, :3], r[:, None], out=np.zeros((t.size, 3)), where=r[:, None] > 0)
-    growth, oscillatory_growth, frequency, damping, normal_share = _modes(jacobians, normals)
+    growth, oscillatory_growth, frequency, damping, normal_share = _modes(lin.jacobians, normals)
     for values in (growth, oscillatory_growth, frequency, damping):
         values[~in_contact] = np.nan
     sliding = cfg.implant.head_radius_m * np.linalg.norm(np.cross(omega, normals), axis=1)
     delta = np.maximum(r - cfg.implant.radial_clearance_m, 0.0)
     normal_force = d.contact_stiffness_N_m1_5 * delta ** 1.5
-    mu = np.array([core.friction_coefficient(float(s), model) for s in sliding])
+    mu = np.array([core.friction_coefficient(float(s), lin.model) for s in sliding])
     slope_free = np.full(t.size, np.nan)
+    coupled = np.full((t.size, 2), np.nan)
     if mechanism:
-        flat = np.zeros((t.size, 6, 6))
+        flat = np.zeros_like(lin.jacobians)
         for i in np.flatnonzero(in_contact):
-            core.jacobian(equilibria[i], load[i], omega[i], float(impact[i]), _without_slope(model, mu[i]),
-                          flat[i])
+            core.jacobian(equilibria[i], load[i], omega[i], float(impact[i]), _without_slope(lin.model, mu[i]),
+                          lin.stem, flat[i])
         slope_free = np.where(in_contact, np.linalg.eigvals(flat).real.max(axis=1), np.nan)
-    net_load = np.linalg.norm(load - np.array([0.0, 0.0, d.head_mass_kg * cfg.gait.gravity_m_s2]),
-                              axis=1)
+        coupling = in_contact & (np.nan_to_num(slope_free, nan=-np.inf) >= SELF_EXCITED_GROWTH_1_S) \
+            & np.isfinite(frequency)
+        if coupling.any():
+            free = lin.jacobians_with(frictionless(lin.model), load, omega, impact)
+            for i in np.flatnonzero(coupling):
+                coupled[i] = _nearest_pair_Hz(modal_frequencies_Hz(free[i]), frequency[i])
+    weight = np.array([0.0, 0.0, supported_mass_kg(cfg, d) * cfg.gait.gravity_m_s2])
+    net_load = np.linalg.norm(load - weight, axis=1)
     pendulum = np.sqrt(np.divide(net_load, d.head_mass_kg * r, out=np.zeros(t.size),
                                  where=r > 0)) / (2 * math.pi)
-    motion = np.where(sticking, "no sliding", np.where(~in_contact | ~np.isfinite(normal_share), "",
+    motion = np.where(lin.sticking, "no sliding", np.where(~in_contact | ~np.isfinite(normal_share), "",
                       np.where(normal_share > 0.5, "normal", "tangential")))
     return StabilityMap(t, growth, oscillatory_growth, frequency, damping, motion, normal_force,
-                        sliding, mu, pendulum, settings, slope_free)
+                        sliding, mu, pendulum, settings, slope_free, coupled)
 
 
 @dataclass

@@ -20,9 +20,9 @@ from ..inputs.config import Config, argument, resolve_config
 from ..core import layout as L
 from ..base.errors import IntegrationError, ParameterError
 from ..inputs.gait import Gait, gait_from_config
-from ..inputs.parameters import Derived, derive, model_vector
+from ..inputs.parameters import Derived, derive, model_vector, stem_matrices, stem_vector, supported_mass_kg
 from .result import Result
-from .schema import COLUMNS_PER_SAMPLE, RESULT_ARRAYS, SCHEMA_VERSION
+from .schema import COLUMNS_PER_SAMPLE, SCHEMA_VERSION, arrays_for
 
 ProgressCallback = Callable[[float, float, int], None]   # (simulated s, total s, accepted steps)
 
@@ -32,6 +32,7 @@ MAX_LOGGED_ONSETS = 64
 MAX_START_PENETRATION_M = 10e-6    # deeper than a 10 kN static Hertz contact of any ceramic head
 MAX_START_SPEED_M_S = 10.0
 MAX_START_TIME_S = 1e6
+MAX_STEM_POSITION_M = 0.1          # far beyond any stretch of a stem spring under a gait load
 
 _FAILURES = {
     L.STATUS_STEP_UNDERFLOW: "the step size fell below {min_step:.1e} s (too stiff there: a larger "
@@ -45,10 +46,11 @@ _FAILURES = {
 @dataclass(frozen=True)
 class Setup:
     """What one run is computed from, resolved once: the config, its derived constants, the
-    core's parameter vector and the gait."""
+    core's parameter vector, its stem vector (None: a rigid stem) and the gait."""
     config: Config
     derived: Derived
     model: np.ndarray
+    stem: np.ndarray | None
     gait: Gait
 
 
@@ -58,6 +60,16 @@ class _Start:
     position_m: np.ndarray
     velocity_m_s: np.ndarray
     impact_velocity_m_s: float
+    stem_position_m: np.ndarray | None = None     # None: a rigid stem
+    stem_velocity_m_s: np.ndarray | None = None
+
+    @property
+    def y(self) -> np.ndarray:
+        """The model's state (core.layout Y_*)."""
+        parts = [self.position_m, self.velocity_m_s]
+        if self.stem_position_m is not None:
+            parts += [self.stem_position_m, self.stem_velocity_m_s]
+        return np.concatenate(parts)
 
 
 def _vector3(param: str, value, max_norm: float, unit: str) -> np.ndarray:
@@ -92,7 +104,8 @@ def _run_length(setup: Setup, start_time_s, duration_s) -> tuple[float, int]:
 def _equilibrium_position(setup: Setup, t0: float) -> np.ndarray:
     """Head centre at rest under the load and gravity at t0, frictionless static balance."""
     d = setup.derived
-    net = setup.gait.load_cup_N(t0) - np.array([0.0, 0.0, d.head_mass_kg * setup.config.gait.gravity_m_s2])
+    weight_N = supported_mass_kg(setup.config, d) * setup.config.gait.gravity_m_s2
+    net = setup.gait.load_cup_N(t0) - np.array([0.0, 0.0, weight_N])
     magnitude = float(np.linalg.norm(net))
     if magnitude == 0.0:
         return np.zeros(3)
@@ -100,7 +113,27 @@ def _equilibrium_position(setup: Setup, t0: float) -> np.ndarray:
     return net / magnitude * (setup.config.implant.radial_clearance_m + penetration)
 
 
-def _start_state(setup: Setup, t0: float, position, velocity, impact_velocity) -> _Start:
+def _stem_start(setup: Setup, t0: float, head_position: np.ndarray, position, velocity):
+    """The stem body's position and velocity at the start: given, or at rest where its
+    spring carries the load at t0 (K_s (x_s - p) = F - m_s g)."""
+    cfg = setup.config
+    if cfg.stem.model == "rigid":
+        for param, value in (("initial_stem_position_m", position), ("initial_stem_velocity_m_s", velocity)):
+            if value is not None:
+                raise ParameterError(param, value, "needs stem.model = 'compliant'")
+        return None, None
+    if position is None:
+        weight = np.array([0.0, 0.0, cfg.stem.mass_kg * cfg.gait.gravity_m_s2])
+        position = head_position + stem_matrices(cfg).compliance_m_N @ (setup.gait.load_cup_N(t0) - weight)
+    else:
+        position = _vector3("initial_stem_position_m", position, MAX_STEM_POSITION_M, "m")
+    velocity = (np.zeros(3) if velocity is None
+                else _vector3("initial_stem_velocity_m_s", velocity, MAX_START_SPEED_M_S, "m/s"))
+    return position, velocity
+
+
+def _start_state(setup: Setup, t0: float, position, velocity, impact_velocity, stem_position=None,
+                 stem_velocity=None) -> _Start:
     cfg = setup.config
     clearance = cfg.implant.radial_clearance_m
     if position is not None:
@@ -119,7 +152,8 @@ def _start_state(setup: Setup, t0: float, position, velocity, impact_velocity) -
         impact = cfg.contact.reference_impact_velocity_m_s
     else:   # unused until the first onset sets it
         impact = cfg.contact.impact_velocity_floor_m_s
-    return _Start(t0, position, velocity, float(impact))
+    return _Start(t0, position, velocity, float(impact),
+                  *_stem_start(setup, t0, position, stem_position, stem_velocity))
 
 
 def _solver_settings(cfg: Config, t_end: float) -> np.ndarray:
@@ -156,8 +190,8 @@ def _integrate(setup: Setup, start: _Start, n_out: int, progress: ProgressCallba
     settings = _solver_settings(cfg, t_end)
     state = np.zeros(L.N_STATE)
     state[L.STATE_T] = t0
-    state[L.STATE_Y:L.STATE_Y + 3] = start.position_m
-    state[L.STATE_Y + 3:L.STATE_Y + 6] = start.velocity_m_s
+    y = start.y
+    state[L.STATE_Y:L.STATE_Y + y.size] = y
     state[L.STATE_H] = min(INITIAL_STEP_S, cfg.solver.max_step_s)
     state[L.STATE_IMPACT_VELOCITY] = start.impact_velocity_m_s
     counters = np.zeros(L.N_COUNTERS, dtype=np.int64)
@@ -169,7 +203,7 @@ def _integrate(setup: Setup, start: _Start, n_out: int, progress: ProgressCallba
     # progress checkpoints; a zero-length run makes one call that writes sample 0
     checkpoints = np.linspace(t0, t_end, PROGRESS_WINDOWS + 1)[1:] if t_end > t0 else [t0]
     for t_stop in checkpoints:
-        integrate(state, counters, onsets, t_stop, t_end, setup.model, table, knots_per_s, settings,
+        integrate(state, counters, onsets, t_stop, t_end, setup.model, setup.stem, table, knots_per_s, settings,
                   out, t0, fs)
         if progress is not None:
             progress(float(state[L.STATE_T]) - t0, t_end - t0, int(counters[L.COUNT_ACCEPTED]))
@@ -178,16 +212,17 @@ def _integrate(setup: Setup, start: _Start, n_out: int, progress: ProgressCallba
     return _Integration(out, state, counters, onsets, settings, time.perf_counter() - wall_start)
 
 
-def _arrays(out: np.ndarray, time_s: np.ndarray, gait: Gait) -> dict[str, np.ndarray]:
+def _arrays(out: np.ndarray, time_s: np.ndarray, gait: Gait, stem_model: str) -> dict[str, np.ndarray]:
     """The result arrays along the schema (copies: the sample table is freed on return)."""
     arrays = {}
-    for spec in RESULT_ARRAYS:
+    specs = arrays_for(stem_model)
+    for spec in specs:
         if spec.column is not None:
             block = out[:, spec.column] if spec.width == 1 else out[:, spec.column:spec.column + spec.width]
             arrays[spec.name] = np.ascontiguousarray(block)
     arrays["time_s"] = time_s
     arrays["gait_angles_deg"] = gait.angles(time_s)
-    return {spec.name: arrays[spec.name] for spec in RESULT_ARRAYS}
+    return {spec.name: arrays[spec.name] for spec in specs}
 
 
 def _onset_record(start: _Start, run: _Integration, floor: float) -> dict:
@@ -257,13 +292,14 @@ def prepare(config=None, overrides=None, gait: Gait | None = None) -> Setup:
     if gait is not None and not isinstance(gait, Gait):
         raise ParameterError("gait", gait, "must be a squeaklab.Gait or None")
     derived = derive(cfg)
-    return Setup(cfg, derived, model_vector(cfg, derived),
+    return Setup(cfg, derived, model_vector(cfg, derived), stem_vector(cfg),
                  gait if gait is not None else gait_from_config(cfg.gait))
 
 
 def simulate(config: Mapping | str | Config | None = None, *, overrides=None, gait: Gait | None = None,
              initial_position_m=None, initial_velocity_m_s=None,
-             initial_impact_velocity_m_s: float | None = None, start_time_s: float = 0.0,
+             initial_impact_velocity_m_s: float | None = None, initial_stem_position_m=None,
+             initial_stem_velocity_m_s=None, start_time_s: float = 0.0,
              duration_s: float | None = None, progress: ProgressCallback | None = None) -> Result:
     """Integrate the head's translation over the configured gait cycles.
 
@@ -280,6 +316,9 @@ def simulate(config: Mapping | str | Config | None = None, *, overrides=None, ga
     initial_impact_velocity_m_s : float, optional
         delta-dot(-) for a start already in contact, m/s; default
         ``contact.reference_impact_velocity_m_s``.
+    initial_stem_position_m, initial_stem_velocity_m_s : 3-vectors, optional
+        With ``stem.model = "compliant"``: the stem body's start instead of at rest where its
+        spring carries the initial load.
     start_time_s : float
         Time in the gait at which the run starts (the initial state applies there), s.
     duration_s : float, optional
@@ -312,12 +351,13 @@ def simulate(config: Mapping | str | Config | None = None, *, overrides=None, ga
     if progress is not None and not callable(progress):
         raise ParameterError("progress", progress, "must be callable(simulated_s, total_s, steps) or None")
     t0, n_out = _run_length(setup, start_time_s, duration_s)
-    start = _start_state(setup, t0, initial_position_m, initial_velocity_m_s, initial_impact_velocity_m_s)
+    start = _start_state(setup, t0, initial_position_m, initial_velocity_m_s, initial_impact_velocity_m_s,
+                         initial_stem_position_m, initial_stem_velocity_m_s)
     run = _integrate(setup, start, n_out, progress)
     failure = _failure(setup, run)
     n_done = int(run.counters[L.COUNT_NEXT_SAMPLE])
     time_s = t0 + np.arange(n_done) / setup.config.solver.sample_rate_Hz
-    arrays = _arrays(run.out[:n_done], time_s, setup.gait)
+    arrays = _arrays(run.out[:n_done], time_s, setup.gait, setup.config.stem.model)
     run.out = None        # the sample table is the run's largest allocation: free it now
     result = Result(arrays, _metadata(setup, start, n_out, run, failure))
     result.config, result.derived = setup.config, setup.derived

@@ -19,7 +19,7 @@ import numpy as np
 from ..base import files
 from ..base.budget import check_memory, human_bytes
 from ..base.errors import ResultFileError
-from .schema import DTYPE, MAX_METADATA_BYTES, METADATA_FIELDS, RESULT_ARRAYS
+from .schema import DTYPE, MAX_METADATA_BYTES, METADATA_FIELDS, RESULT_ARRAYS, arrays_for
 
 RESULT_SUFFIX = ".npz"
 
@@ -112,12 +112,12 @@ def _member_headers(zf: zipfile.ZipFile, where: str) -> dict[str, tuple[tuple, n
 
 
 def _check_arrays(headers: dict, where: str) -> None:
-    missing = [spec.name for spec in RESULT_ARRAYS if spec.name not in headers]
+    missing = [spec.name for spec in RESULT_ARRAYS if spec.name not in headers and not spec.stem_only]
     if missing or "metadata" not in headers:
         raise _fail(where, "not a complete squeaklab result; missing array(s) "
                            + ", ".join(missing + ([] if "metadata" in headers else ["metadata"])))
     n = None
-    for spec in RESULT_ARRAYS:
+    for spec in (spec for spec in RESULT_ARRAYS if spec.name in headers):
         shape, dtype = headers[spec.name]
         if dtype != np.dtype(DTYPE):
             raise _fail(where, f"array {spec.name!r} has dtype {dtype}; {DTYPE} expected")
@@ -193,13 +193,14 @@ def load_result(path: str | Path, budget_MiB: float = 0.0) -> Result:
     _check_arrays(headers, where)
     total = sum(math.prod(s) * d.itemsize for s, d in headers.values())
     check_memory(total, f"loading {where}", budget_MiB)
+    present = [spec for spec in RESULT_ARRAYS if spec.name in headers]
     try:
         with np.load(path, allow_pickle=False) as data:
-            arrays = {spec.name: np.asarray(data[spec.name]) for spec in RESULT_ARRAYS}
+            arrays = {spec.name: np.asarray(data[spec.name]) for spec in present}
             text = str(data["metadata"])
     except (zipfile.BadZipFile, ValueError, OSError, EOFError) as exc:
         raise _fail(where, f"not a readable squeaklab result (.npz): {type(exc).__name__}") from None
-    for spec in RESULT_ARRAYS:
+    for spec in present:
         if not np.all(np.isfinite(arrays[spec.name])):
             raise _fail(where, f"array {spec.name!r} holds NaN or infinite values")
     if np.any(np.diff(arrays["time_s"]) <= 0):
@@ -209,6 +210,12 @@ def load_result(path: str | Path, budget_MiB: float = 0.0) -> Result:
     except json.JSONDecodeError:
         raise _fail(where, "its metadata is not valid JSON") from None
     metadata, config = _check_metadata(metadata, where)
+    expected = [spec.name for spec in arrays_for(config.stem.model)]
+    if sorted(expected) != sorted(arrays):
+        missing = sorted(set(expected) - set(arrays)) or sorted(set(arrays) - set(expected))
+        raise _fail(where, f"its arrays do not match its stem.model = {config.stem.model!r} "
+                           f"({', '.join(missing)})")
+    arrays = {name: arrays[name] for name in expected}
     result = Result(arrays, metadata)
     result.config = config            # resolved once, by the check
     return result

@@ -21,6 +21,7 @@ class ArraySpec:
     unit: str
     description: str
     column: int | None       # first column in the core's output row; None: computed in Python
+    stem_only: bool = False  # present only with stem.model = "compliant"
 
     @property
     def shape_text(self) -> str:
@@ -52,9 +53,20 @@ RESULT_ARRAYS: tuple[ArraySpec, ...] = (
     ArraySpec("impact_velocity_m_s", 1, "m/s", "the δ̇⁻ in force at each sample",
               L.OUT_IMPACT_VELOCITY),
     ArraySpec("gait_angles_deg", 3, "deg", "flexion, abduction, internal rotation", None),
+    ArraySpec("stem_position_m", 3, "m", "stem body: where the head centre would sit with the stem "
+              "spring unstretched (compliant stem only)", L.OUT_STEM_POSITION, True),
+    ArraySpec("stem_velocity_m_s", 3, "m/s", "stem body velocity (compliant stem only)",
+              L.OUT_STEM_VELOCITY, True),
+    ArraySpec("stem_acceleration_m_s2", 3, "m/s²", "stem body acceleration, from the right-hand side "
+              "at the sampled state (compliant stem only)", L.OUT_EV + L.EV_STEM_ACCELERATION, True),
 )
 ARRAYS_BY_NAME = {spec.name: spec for spec in RESULT_ARRAYS}
 COLUMNS_PER_SAMPLE = sum(spec.width for spec in RESULT_ARRAYS)
+
+
+def arrays_for(stem_model: str) -> tuple[ArraySpec, ...]:
+    """The arrays a result of that stem model holds (the stem's only when it is compliant)."""
+    return tuple(spec for spec in RESULT_ARRAYS if stem_model == "compliant" or not spec.stem_only)
 
 # metadata keys every result has, with their JSON types
 METADATA_FIELDS: dict[str, tuple[type, ...]] = {
