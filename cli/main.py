@@ -31,7 +31,7 @@ FLAGS = {"path": "--out", "overwrite=True": "--overwrite", "source": "--config",
          "target_friction": "--calibrate-damping", "params": "--param", "spec": "--spec",
          "yes=True": "--yes", "executor": "--executor", "workers": "--workers", "scheduler": "--scheduler",
          "out": "--out", "critical_friction": "--critical-friction", "friction_range": "--friction-range",
-         "tolerance": "--tolerance", "voicing_db": "--voicing-db", "critical_method": "--critical-friction-method", "run_paths": "RUN.npz", "recording_paths": "--recording FILE"}
+         "tolerance": "--tolerance", "modes_at": "--modes-at", "voicing_db": "--voicing-db", "critical_method": "--critical-friction-method", "run_paths": "RUN.npz", "recording_paths": "--recording FILE"}
 SIGNAL_EXIT = {signal.SIGINT: 130, signal.SIGTERM: 143}
 
 # option declarations shared by several commands
@@ -247,10 +247,14 @@ def stability_command(
     run_path: Optional[Path] = typer.Option(None, "--run", metavar="RUN.npz",
                                             help="Overlay this run's squeak f0 on the frequency panel."),
     critical: bool = typer.Option(False, "--critical-friction", metavar="",
-                                  help="Also find the static friction at which squeaking starts."),
+                                  help="Also find the friction at which squeaking starts (friction.static "
+                                       "for stribeck, friction.dynamic for coulomb), with its root locus."),
     calibrate: Optional[float] = typer.Option(None, "--calibrate-damping", metavar="FRICTION",
                                               help="Find the support damping that puts the critical "
-                                                   "static friction here (e.g. 0.30) and map with it."),
+                                                   "friction here (e.g. 0.30) and map with it."),
+    modes_at: List[float] = typer.Option([], "--modes-at", metavar="SECONDS",
+                                         help="Write every mode at this instant of the gait to modes.csv "
+                                              "and modes.png (repeatable)."),
     overwrite: bool = OVERWRITE_OPTION,
     quiet: bool = QUIET_OPTION,
 ) -> None:
@@ -258,11 +262,12 @@ def stability_command(
     from squeaklab.report.stability_report import stability_report
 
     path, lines = stability_report(config, overrides=set_, out=out, points=points, run_path=run_path,
-                                   find_critical=critical, target_friction=calibrate,
+                                   find_critical=critical, target_friction=calibrate, modes_at_s=modes_at,
                                    overwrite=overwrite)
     for line in lines:
         _say(line)
-    _say(f"wrote {path}/ (stability.csv, stability.json, stability.png)")
+    written = sorted(p.name for p in path.iterdir())
+    _say(f"wrote {path}/ ({', '.join(written)})")
 
 
 @app.command("sweep")

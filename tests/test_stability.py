@@ -213,7 +213,7 @@ def test_map_of_the_default_gait_and_its_files(tmp_path):
 @pytest.mark.parametrize("args, fragment", [
     (["--points", "1"], "--points = 1: must be a whole number in [2, 100000]"),
     (["--calibrate-damping", "3"], "--calibrate-damping = 3.0: must be in (0.001, 1)"),
-    (["--critical-friction", "--set", "friction.law=coulomb"], "searched on the stribeck law"),
+    (["--critical-friction", "--set", "friction.law=none"], "a critical friction needs friction to search"),
     (["--run", "missing.npz"], "no such file"),
 ])
 def test_stability_bad_input(tmp_path, args, fragment):

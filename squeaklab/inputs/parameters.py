@@ -106,6 +106,15 @@ def model_vector(cfg, derived: Derived | None = None) -> np.ndarray:
     return model
 
 
+def stem_label(cfg) -> str:
+    """The compliant stem in a few words ('' for a rigid one), for titles and summaries."""
+    stem = cfg.stem
+    if stem.model != "compliant":
+        return ""
+    return (f"{stem.mass_kg:g} kg, f axial {stem.axial_frequency_Hz:g} Hz, bending {stem.bending_frequency_1_Hz:g}/"
+            f"{stem.bending_frequency_2_Hz:g} Hz, ζ {stem.damping_ratio:g}")
+
+
 def stem_vector(cfg) -> np.ndarray | None:
     """The core's stem array (core.layout STEM_*) for a compliant stem, None for a rigid one."""
     if cfg.stem.model != "compliant":
@@ -123,6 +132,30 @@ def supported_mass_kg(cfg, derived: Derived) -> float:
     """The mass whose weight the contact carries at rest: the head's, plus the stem body's
     when it is compliant (with a rigid stem the gait load already includes it)."""
     return derived.head_mass_kg + (cfg.stem.mass_kg if cfg.stem.model == "compliant" else 0.0)
+
+
+# the coefficient a critical-friction search moves, by friction law
+FRICTION_SEARCH_KEYS = {"stribeck": "friction.static", "coulomb": "friction.dynamic"}
+
+
+def friction_search_key(cfg) -> str:
+    """``friction.static`` for the Stribeck law (``friction.dynamic`` follows at its base
+    ratio), ``friction.dynamic`` for Coulomb (its one coefficient)."""
+    from ..base.errors import SqueaklabError
+
+    law = cfg.friction.law
+    if law not in FRICTION_SEARCH_KEYS:
+        raise SqueaklabError(f"friction.law = {law!r}: a critical friction needs friction to search "
+                             f"(stribeck or coulomb)")
+    return FRICTION_SEARCH_KEYS[law]
+
+
+def friction_values(cfg, friction: float, ratio: float) -> dict[str, float]:
+    """The ``section.key`` values that put the searched coefficient of ``cfg``'s law at
+    ``friction`` (for Stribeck, ``friction.dynamic`` at ``ratio`` of it)."""
+    if friction_search_key(cfg) == "friction.dynamic":
+        return {"friction.dynamic": friction}
+    return {"friction.static": friction, "friction.dynamic": ratio * friction}
 
 
 def dynamic_to_static_ratio(cfg) -> float:

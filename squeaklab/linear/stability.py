@@ -26,12 +26,14 @@ import numpy as np
 
 from ..inputs.config import INT, argument, resolve_config
 from ..core import layout as L
-from ..core.linear import NO_LOAD
 from ..base.errors import ParameterError, SqueaklabError
 from ..inputs.gait import Gait, gait_from_config
-from ..inputs.parameters import derive, dynamic_to_static_ratio, model_vector, stem_vector, supported_mass_kg
+from .modes import frictionless, frozen_forcing, linearise, modal_frequencies_Hz, nearest_pair_Hz
+from ..inputs.parameters import (derive, dynamic_to_static_ratio, friction_search_key, friction_values,
+                                 stem_label, supported_mass_kg)
 
 DEFAULT_POINTS = 500
+MECHANISMS = ("negative slope", "mode coupling")
 # a mode that grows by e within 100 ms or faster is self-excited (see StabilityMap.self_excited)
 SELF_EXCITED_GROWTH_1_S = 10.0
 # a growth rate below this fraction of the mode's own rate is numerical noise: the
@@ -130,6 +132,12 @@ class StabilityMap:
             "max_oscillatory_growth_time_s": float(self.time_s[j]),
             "max_oscillatory_growth_motion": str(self.motion[j]),
             "divergent_fraction": float(self.divergent.mean()) if unstable.size else 0.0,
+            "self_excited_fraction": float(self.self_excited.mean()) if unstable.size else 0.0,
+            "self_excited_mechanism_fraction": {name: float(np.mean(self.mechanism == name)) if unstable.size
+                                                else 0.0 for name in MECHANISMS},
+            "coupled_modes_at_max_growth_Hz": (None if self.coupled_modes_Hz is None
+                                               or not np.all(np.isfinite(self.coupled_modes_Hz[i]))
+                                               else [float(v) for v in self.coupled_modes_Hz[i]]),
             "unstable_rule": f"largest eigenvalue real part above {GROWTH_NOISE:g} of "
                              "the mode's own rate",
             "settings": self.settings,
@@ -190,8 +198,6 @@ def stability(config: Mapping | str | None = None, times=None, *, overrides=None
     >>> round(float(m.growth_rate_1_s[0]), -2), round(float(m.frequency_Hz[0]), -1)
     (6700.0, 3440.0)
     """
-    from .. import core
-
     cfg = resolve_config(config, overrides)
     if gait is not None and not isinstance(gait, Gait):
         raise ParameterError("gait", gait, "must be a squeaklab.Gait or None")
@@ -201,11 +207,7 @@ def stability(config: Mapping | str | None = None, times=None, *, overrides=None
     if impact_velocity_m_s is not None:
         impact = argument("impact_velocity_m_s", impact_velocity_m_s, low=0.0, high=10.0, unit="m/s",
                           open_low=True)
-    table, knots_per_s = gait.forcing_table()
-    forcing = np.empty((t.size, L.N_FORCING))
-    core.eval_forcing_many(t, table, knots_per_s, forcing)
-    load = np.ascontiguousarray(forcing[:, L.FORCING_LOAD:L.FORCING_LOAD + 3])
-    omega = np.ascontiguousarray(forcing[:, L.FORCING_OMEGA:L.FORCING_OMEGA + 3])
+    load, omega = frozen_forcing(gait, t)
     settings = {"friction": cfg.friction.as_dict(), "support_damping_N_s_m": cfg.support.damping_N_s_m,
                 "impact_velocity_m_s": impact, "head_radius_m": cfg.implant.head_radius_m,
                 "radial_clearance_m": cfg.implant.radial_clearance_m, "gait": gait.name,
@@ -242,70 +244,6 @@ def _without_slope(model: np.ndarray, mu: float) -> np.ndarray:
     return flat
 
 
-@dataclass
-class Linearisation:
-    """Steady-sliding equilibria and their Jacobians at N instants (state size 6, or 12 with
-    a compliant stem)."""
-    equilibria: np.ndarray          # (N, n)
-    jacobians: np.ndarray           # (N, n, n)
-    in_contact: np.ndarray          # (N,) bool
-    sticking: np.ndarray            # (N,) bool: no steady sliding exists
-    model: np.ndarray
-    stem: np.ndarray | None
-
-    def jacobians_with(self, model: np.ndarray, load, omega, impact) -> np.ndarray:
-        """The Jacobians at the same equilibria under another parameter vector (the friction
-        law changed: the slope removed, or friction switched off)."""
-        from .. import core
-
-        out = np.zeros_like(self.jacobians)
-        for i in np.flatnonzero(self.in_contact):
-            core.jacobian(self.equilibria[i], load[i], omega[i], float(impact[i]), model, self.stem, out[i])
-        return out
-
-
-def linearise(cfg, load, omega, impact) -> Linearisation:
-    """The steady-sliding equilibrium and the analytic Jacobian at each row of frozen ``load``
-    (N, 3), ``omega`` (N, 3) and delta-dot(-) ``impact`` (N,)."""
-    from .. import core
-
-    model, stem = model_vector(cfg), stem_vector(cfg)
-    count = load.shape[0]
-    n = L.N_Y_RIGID if stem is None else L.N_Y_COMPLIANT
-    equilibria = np.zeros((count, n))
-    jacobians = np.zeros((count, n, n))
-    in_contact = np.zeros(count, dtype=bool)
-    sticking = np.zeros(count, dtype=bool)
-    for i in range(count):
-        used = core.steady_sliding_state(load[i], omega[i], model, stem, equilibria[i])
-        if used < 0:        # no net load (the head floats), or no steady sliding (it sticks)
-            sticking[i] = used != NO_LOAD
-            equilibria[i] = 0.0
-            continue
-        core.jacobian(equilibria[i], load[i], omega[i], float(impact[i]), model, stem, jacobians[i])
-        in_contact[i] = True
-    return Linearisation(equilibria, jacobians, in_contact, sticking, model, stem)
-
-
-def frictionless(model: np.ndarray) -> np.ndarray:
-    """The model with friction switched off (the modes that friction couples)."""
-    free = model.copy()
-    free[L.FRICTION_LAW] = L.FRICTION_NONE
-    return free
-
-
-def _nearest_pair_Hz(frequencies_Hz: np.ndarray, target_Hz: float) -> tuple[float, float]:
-    """The two frequencies nearest to ``target_Hz``, lower first."""
-    nearest = np.sort(frequencies_Hz[np.argsort(np.abs(frequencies_Hz - target_Hz))[:2]])
-    return float(nearest[0]), float(nearest[1])
-
-
-def modal_frequencies_Hz(jacobian: np.ndarray) -> np.ndarray:
-    """The oscillatory modes' frequencies (Im lambda / 2 pi > 0), ascending."""
-    values = np.linalg.eigvals(jacobian)
-    return np.sort(values.imag[values.imag > 1e-9 * np.abs(values)] / (2 * math.pi))
-
-
 def linear_map(cfg, t, load, omega, impact, settings: dict, *, mechanism: bool = True) -> StabilityMap:
     """The map at instants ``t`` under frozen ``load`` (N, 3), ``omega`` (N, 3) and delta-dot(-)
     ``impact`` (N,); with ``mechanism``, also the growth with the friction slope removed and,
@@ -313,6 +251,7 @@ def linear_map(cfg, t, load, omega, impact, settings: dict, *, mechanism: bool =
     from .. import core
 
     d = derive(cfg)
+    settings = {**settings, "stem": stem_label(cfg)}
     lin = linearise(cfg, load, omega, impact)
     equilibria, in_contact = lin.equilibria, lin.in_contact
     r = np.linalg.norm(equilibria[:, :3], axis=1)
@@ -335,9 +274,9 @@ def linear_map(cfg, t, load, omega, impact, settings: dict, *, mechanism: bool =
         coupling = in_contact & (np.nan_to_num(slope_free, nan=-np.inf) >= SELF_EXCITED_GROWTH_1_S) \
             & np.isfinite(frequency)
         if coupling.any():
-            free = lin.jacobians_with(frictionless(lin.model), load, omega, impact)
+            free = lin.jacobians_with(frictionless(lin.model))
             for i in np.flatnonzero(coupling):
-                coupled[i] = _nearest_pair_Hz(modal_frequencies_Hz(free[i]), frequency[i])
+                coupled[i] = nearest_pair_Hz(modal_frequencies_Hz(free[i]), frequency[i])
     weight = np.array([0.0, 0.0, supported_mass_kg(cfg, d) * cfg.gait.gravity_m_s2])
     net_load = np.linalg.norm(load - weight, axis=1)
     pendulum = np.sqrt(np.divide(net_load, d.head_mass_kg * r, out=np.zeros(t.size),
@@ -350,42 +289,47 @@ def linear_map(cfg, t, load, omega, impact, settings: dict, *, mechanism: bool =
 
 @dataclass
 class CriticalFriction:
-    """The smallest ``friction.static`` (with ``friction.dynamic`` at ``dynamic_ratio`` of it)
-    at which some instant of the gait is self-excited (a mode grows at >= SELF_EXCITED_GROWTH_1_S,
-    the squeak verdict's rule), to ``tolerance``.
+    """The smallest friction coefficient ``key`` (``friction.static`` for the Stribeck law, with
+    ``friction.dynamic`` at ``dynamic_ratio`` of it; ``friction.dynamic`` for Coulomb) at which
+    some instant of the gait is self-excited (a mode grows at >= SELF_EXCITED_GROWTH_1_S, the
+    squeak verdict's rule), to ``tolerance``.
 
     ``value`` is None when the search range does not bracket it: ``status`` then says
     'unstable at the lowest friction searched' or 'stable up to the highest friction
-    searched'. ``at_time_s`` and ``frequency_Hz`` are where and at what pitch the first
-    instability appears."""
+    searched'. ``at_time_s``, ``frequency_Hz`` and ``mechanism`` are where, at what pitch and
+    why the first instability appears."""
     value: float | None
     status: str
-    dynamic_ratio: float
+    dynamic_ratio: float | None
     search: tuple[float, float]
     tolerance: float
     at_time_s: float | None = None
     frequency_Hz: float | None = None
+    key: str = "friction.static"
+    mechanism: str | None = None
 
     def summary(self) -> dict:
         return dict(self.__dict__, search=list(self.search))
 
 
-def scaled_friction(cfg, static: float, ratio: float):
-    """``cfg`` with ``friction.static`` at ``static`` and ``friction.dynamic`` at ``ratio`` of it."""
-    return cfg.with_values({"friction.static": static, "friction.dynamic": ratio * static})
+def scaled_friction(cfg, friction: float, ratio: float):
+    """``cfg`` with the searched coefficient of its friction law at ``friction``
+    (``inputs.parameters.friction_values``)."""
+    return cfg.with_values(friction_values(cfg, friction, ratio))
 
 
 def critical_friction(config: Mapping | str | None = None, *, overrides=None,
                       gait: Gait | None = None, points: int = DEFAULT_POINTS,
                       tolerance: float = FRICTION_TOLERANCE,
                       search: tuple[float, float] = FRICTION_SEARCH) -> CriticalFriction:
-    """The static friction at which squeaking starts, by bisection on the linear map.
+    """The friction at which squeaking starts, by bisection on the linear map.
 
     Parameters
     ----------
     config, overrides : as for ``resolve_config``
-        The friction law must be ``stribeck``; ``friction.dynamic`` keeps its ratio to
-        ``friction.static`` while the search moves ``friction.static``.
+        The friction law must be ``stribeck`` (the search moves ``friction.static``, and
+        ``friction.dynamic`` keeps its ratio to it) or ``coulomb`` (it moves
+        ``friction.dynamic``, the law's one coefficient).
     gait : Gait, optional
         Instead of the configured gait.
     points : int
@@ -393,13 +337,14 @@ def critical_friction(config: Mapping | str | None = None, *, overrides=None,
     tolerance : float
         Width of the final bracket (friction).
     search : (low, high)
-        The static frictions searched.
+        The frictions searched.
 
     Returns
     -------
     CriticalFriction
         ``value`` (None when ``search`` does not bracket the onset; ``status`` says why),
-        the instant of the gait and the frequency at which it first goes unstable.
+        the key varied, the instant of the gait, the frequency and the mechanism with which
+        it first goes unstable.
 
     Examples
     --------
@@ -408,36 +353,35 @@ def critical_friction(config: Mapping | str | None = None, *, overrides=None,
     'unstable at the lowest friction searched'
     """
     cfg = resolve_config(config, overrides)
-    fr = cfg.friction
-    if fr.law != "stribeck":
-        raise SqueaklabError(f"friction.law = {fr.law!r}: the critical friction is searched on "
-                             "the stribeck law (coulomb sliding is neutral, none has no friction)")
+    key = friction_search_key(cfg)
     if not (isinstance(tolerance, (int, float)) and 0 < tolerance < 1):
         raise ParameterError("tolerance", tolerance, "must be in (0, 1)")
-    ratio = dynamic_to_static_ratio(cfg)
+    ratio = dynamic_to_static_ratio(cfg) if key == "friction.static" else None
     gait = gait if gait is not None else gait_from_config(cfg.gait)
     low, high = search
 
-    def unstable_map(static: float) -> StabilityMap | None:
-        m = stability(scaled_friction(cfg, static, ratio), gait=gait, points=points, mechanism=False)
+    def unstable_map(friction: float, mechanism: bool = False) -> StabilityMap | None:
+        m = stability(scaled_friction(cfg, friction, ratio), gait=gait, points=points, mechanism=mechanism)
         return m if m.self_excited.any() else None
 
+    def ended(status: str) -> CriticalFriction:
+        return CriticalFriction(None, status, ratio, search, tolerance, key=key)
+
     if unstable_map(low) is not None:
-        return CriticalFriction(None, "unstable at the lowest friction searched", ratio, search, tolerance)
-    found = unstable_map(high)
-    if found is None:
-        return CriticalFriction(None, "stable up to the highest friction searched", ratio, search,
-                                tolerance)
+        return ended("unstable at the lowest friction searched")
+    if unstable_map(high) is None:
+        return ended("stable up to the highest friction searched")
     while high - low > tolerance:
         mid = 0.5 * (low + high)
-        m = unstable_map(mid)
-        if m is None:
+        if unstable_map(mid) is None:
             low = mid
         else:
-            high, found = mid, m
+            high = mid
+    found = unstable_map(high, mechanism=True)
     i = int(np.nanargmax(np.where(found.self_excited, found.growth_rate_1_s, -np.inf)))
     frequency = None if found.divergent[i] else float(found.frequency_Hz[i])
-    return CriticalFriction(high, "found", ratio, search, tolerance, float(found.time_s[i]), frequency)
+    return CriticalFriction(high, "found", ratio, search, tolerance, float(found.time_s[i]), frequency, key,
+                            str(found.mechanism[i]))
 
 
 @dataclass
@@ -468,9 +412,7 @@ def calibrate_damping(target_static_friction: float = 0.30, config: Mapping | st
         raise ParameterError("target_friction", target_static_friction,
                              f"must be in ({FRICTION_SEARCH[0]:g}, {FRICTION_SEARCH[1]:g})")
     cfg = resolve_config(config, overrides)
-    if cfg.friction.law != "stribeck":
-        raise SqueaklabError(f"friction.law = {cfg.friction.law!r}: calibration needs the stribeck law")
-    ratio = dynamic_to_static_ratio(cfg)
+    ratio = dynamic_to_static_ratio(cfg) if friction_search_key(cfg) == "friction.static" else None
     gait = gait if gait is not None else gait_from_config(cfg.gait)
     at_target = scaled_friction(cfg, float(target_static_friction), ratio)
 

@@ -7,24 +7,35 @@ from pathlib import Path
 import numpy as np
 
 from ..base import files
-from ..inputs.config import resolve_config
-from ..linear.stability import (DEFAULT_POINTS, CriticalFriction, DampingCalibration, StabilityMap,
-                                calibrate_damping, critical_friction, stability)
+from ..inputs.config import argument, resolve_config
+from ..linear.stability import (DEFAULT_POINTS, SELF_EXCITED_GROWTH_1_S, CriticalFriction, DampingCalibration,
+                                StabilityMap, calibrate_damping, critical_friction, scaled_friction, stability)
+from ..linear.modes import ModeTable, RootLocus, modes_at, root_locus
 from .document import si
 from .run_figures import spans
 from .style import subplots, write_png
 
 
+def critical_text(critical: CriticalFriction) -> str:
+    """'critical friction.static 0.31 (c_d = 0.667 c_f, negative slope)' or why none was found."""
+    if critical.value is None:
+        return f"critical {critical.key}: {critical.status}"
+    ratio = f"c_d = {critical.dynamic_ratio:.3g} c_f, " if critical.dynamic_ratio is not None else ""
+    return f"critical {critical.key} {critical.value:.3g} ({ratio}{critical.mechanism})"
+
+
 def stability_figure(m, critical=None, run_track=None):
     """Growth rate and frequency of the modes over the gait, with the steady-sliding state
     that explains them."""
-    fig, ax = subplots(3, 1, figsize=(9, 8.4), sharex=True, gridspec_kw={"height_ratios": [1.2, 1.2, 1]})
+    fig, ax = subplots(3, 1, figsize=(9, 8.8), sharex=True, gridspec_kw={"height_ratios": [1.2, 1.2, 1]})
     t = m.time_s
+    mechanism = m.mechanism
+    shading = ((m.unstable & ~m.self_excited, "0.6", 0.12), (mechanism == "negative slope", "tab:red", 0.12),
+               (mechanism == "mode coupling", "tab:blue", 0.15), (m.divergent, "tab:purple", 0.18))
     for axis in ax:
-        for a0, a1 in spans(t, m.unstable):
-            axis.axvspan(a0, a1, color="tab:red", alpha=0.10, lw=0)
-        for a0, a1 in spans(t, m.divergent):
-            axis.axvspan(a0, a1, color="tab:purple", alpha=0.18, lw=0)
+        for where, colour, alpha in shading:
+            for a0, a1 in spans(t, where):
+                axis.axvspan(a0, a1, color=colour, alpha=alpha, lw=0)
     ax[0].plot(t, m.growth_rate_1_s / 1e3, color="k", lw=1.3, label="largest growth, any mode")
     ax[0].plot(t, m.oscillatory_growth_rate_1_s / 1e3, color="tab:gray", lw=1, ls=":",
                label="most unstable oscillatory mode")
@@ -32,14 +43,16 @@ def stability_figure(m, critical=None, run_track=None):
     ax[0].set_ylabel("growth rate (1/ms)")
     s = m.settings
     friction = s["friction"]
-    crit = ""
-    if critical is not None:
-        crit = (f"; critical static friction {si(critical.value)} (c_d/c_f {si(critical.dynamic_ratio)})"
-                if critical.value is not None else f"; critical friction: {critical.status}")
-    ax[0].set_title(f"Linear stability of steady sliding — c_f {friction['static']:g}, c_d "
-                    f"{friction['dynamic']:g}, support damping {si(s['support_damping_N_s_m'], 'N s/m')}\n"
-                    f"unstable over {si(100 * m.unstable.mean(), '%')} of the gait (red), non-oscillatory "
-                    f"divergence {si(100 * m.divergent.mean(), '%')} (purple){crit}")
+    crit = f"; {critical_text(critical)}" if critical is not None else ""
+    law = (f"Coulomb μ {friction['dynamic']:g}" if friction["law"] == "coulomb"
+           else f"c_f {friction['static']:g}, c_d {friction['dynamic']:g}")
+    stem = f"compliant stem {s['stem']}" if s.get("stem") else "rigid stem"
+    ax[0].set_title(f"Linear stability of steady sliding — {law}, support damping "
+                    f"{si(s['support_damping_N_s_m'], 'N s/m')}\n{stem}\n"
+                    f"self-excited (≥ {SELF_EXCITED_GROWTH_1_S:g} 1/s) by negative slope over "
+                    f"{si(100 * np.mean(mechanism == 'negative slope'), '%')} of the gait (red), by mode coupling over "
+                    f"{si(100 * np.mean(mechanism == 'mode coupling'), '%')} (blue)\n"
+                    f"slower growth grey, non-oscillatory divergence purple{crit}", fontsize=9)
     frequency = np.where(m.motion == "tangential", m.frequency_Hz, np.nan)
     ax[1].plot(t, frequency / 1e3, color="k", lw=1.3, label="most unstable oscillatory mode")
     ax[1].plot(t, m.pendulum_frequency_Hz / 1e3, color="tab:blue", lw=1, ls="--",
@@ -51,7 +64,8 @@ def stability_figure(m, critical=None, run_track=None):
     if onset:                 # where (and at what pitch) the gait first self-excites at the onset friction
         for axis in ax:
             axis.axvline(critical.at_time_s, color="tab:red", ls=":", lw=1.2,
-                         label=f"onset at c_f {critical.value:.3g}: t = {critical.at_time_s:.3f} s" if axis is ax[0] else None)
+                         label=f"onset at {critical.key} = {critical.value:.3g}: t = {critical.at_time_s:.3f} s"
+                         if axis is ax[0] else None)
         if critical.frequency_Hz is not None:
             ax[1].plot(critical.at_time_s, critical.frequency_Hz / 1e3, "*", color="tab:red", ms=12,
                        label=f"onset mode, {si(critical.frequency_Hz, 'Hz')}")
@@ -65,8 +79,8 @@ def stability_figure(m, critical=None, run_track=None):
         ax[1].text(0.01, 0.04, f"the tangential modes are over-damped (real eigenvalues) at "
                    f"{100 * (1 - tangential):.0f} % of the instants: no oscillatory tangential mode to draw there",
                    transform=ax[1].transAxes, fontsize=8, color="0.3")
-    ax[0].legend(loc="lower right")
-    ax[1].legend(loc="upper right", ncol=2)
+    ax[0].legend(loc="upper left", fontsize=8)
+    ax[1].legend(loc="upper right", ncol=2, fontsize=8)
     ax[2].plot(t, m.normal_force_N / 1e3, color="tab:brown", lw=1.2)
     ax[2].set_ylabel("normal force (kN)", color="tab:brown")
     ax[2].set_ylim(bottom=0)
@@ -78,27 +92,27 @@ def stability_figure(m, critical=None, run_track=None):
     ax[2].set_xlabel("time in the gait cycle (s)")
     ax[2].set_title("steady-sliding state")
     ax[0].set_xlim(t[0], t[-1] + (t[1] - t[0] if t.size > 1 else 0))
-    fig.subplots_adjust(left=0.08, right=0.92, bottom=0.07, top=0.91, hspace=0.22)
+    fig.subplots_adjust(left=0.08, right=0.92, bottom=0.07, top=0.87, hspace=0.22)
     return fig
 
 
 CSV_COLUMNS = ("time_s", "growth_rate_1_s", "frequency_Hz", "damping_ratio", "divergent",
                "oscillatory_growth_rate_1_s", "motion", "pendulum_frequency_Hz", "normal_force_N",
-               "sliding_speed_m_s", "friction_coefficient")
+               "sliding_speed_m_s", "friction_coefficient", "self_excited", "mechanism",
+               "slope_free_growth_rate_1_s", "coupled_mode_low_Hz", "coupled_mode_high_Hz")
 
 
-def stability_csv(m: StabilityMap) -> str:
-    """The map as CSV (NaN as an empty cell), one row per instant."""
+def _csv_text(columns, rows) -> str:
+    """CSV of ``rows`` (NaN as an empty cell, booleans as true/false)."""
     import csv
     import io
 
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(CSV_COLUMNS)
-    for i in range(m.time_s.size):
+    writer.writerow(columns)
+    for values in rows:
         row = []
-        for column in CSV_COLUMNS:
-            value = getattr(m, column)[i]
+        for value in values:
             if isinstance(value, (bool, np.bool_)):
                 row.append(str(bool(value)).lower())
             elif isinstance(value, str):
@@ -109,32 +123,188 @@ def stability_csv(m: StabilityMap) -> str:
     return buffer.getvalue()
 
 
+def stability_csv(m: StabilityMap) -> str:
+    """The map as CSV, one row per instant (``CSV_COLUMNS``)."""
+    n = m.time_s.size
+    nan = np.full(n, np.nan)
+    coupled = m.coupled_modes_Hz if m.coupled_modes_Hz is not None else np.full((n, 2), np.nan)
+    data = {name: getattr(m, name) for name in CSV_COLUMNS[:13]}
+    data["slope_free_growth_rate_1_s"] = (m.slope_free_growth_rate_1_s if m.slope_free_growth_rate_1_s is not None
+                                          else nan)
+    data["coupled_mode_low_Hz"], data["coupled_mode_high_Hz"] = coupled[:, 0], coupled[:, 1]
+    return _csv_text(CSV_COLUMNS, zip(*(data[c] for c in CSV_COLUMNS)))
+
+
+def modes_csv(tables: list[ModeTable]) -> str:
+    """Every eigenpair at each ``--modes-at`` instant (``ModeTable.COLUMNS``)."""
+    return _csv_text(ModeTable.COLUMNS, [row for table in tables for row in table.rows()])
+
+
+def modes_figure(tables: list[ModeTable], title: str):
+    """Frequency against growth rate of every mode at the instants asked, coloured by the
+    stem's share of the mode's kinetic energy."""
+    from matplotlib import cm, colors
+
+    fig, ax = subplots(1, 1, figsize=(8.5, 5.6))
+    norm = colors.Normalize(0.0, 1.0)
+    markers = "osD^v<>ph*"
+    for i, table in enumerate(tables):
+        ax.scatter(table.growth_rate_1_s, table.frequency_Hz / 1e3, c=table.stem_energy_share, cmap="coolwarm",
+                   norm=norm, marker=markers[i % len(markers)], s=46, edgecolors="k", linewidths=0.6,
+                   label=f"t = {table.time_s:.3f} s" + ("" if table.in_contact else " (no contact)"), zorder=3)
+        for k in range(table.frequency_Hz.size):
+            ax.annotate(str(k + 1), (table.growth_rate_1_s[k], table.frequency_Hz[k] / 1e3), fontsize=7,
+                        xytext=(4, 3), textcoords="offset points", color="0.25")
+    ax.axvline(0.0, color="k", lw=0.8)
+    ax.axvline(SELF_EXCITED_GROWTH_1_S, color="tab:red", lw=0.8, ls=":",
+               label=f"self-excited from {SELF_EXCITED_GROWTH_1_S:g} 1/s")
+    ax.set_xscale("symlog", linthresh=10.0)
+    ax.set_xlabel("growth rate Re λ (1/s; symmetric log scale, linear within ±10)")
+    ax.set_ylabel("frequency Im λ / 2π (kHz)")
+    ax.set_ylim(bottom=0)
+    ax.set_title(title, fontsize=9)
+    fig.colorbar(cm.ScalarMappable(norm=norm, cmap="coolwarm"), ax=ax,
+                 label="stem share of the mode's kinetic energy (0 head, 1 stem)")
+    ax.legend(loc="upper right", fontsize=8)
+    fig.subplots_adjust(left=0.09, right=0.97, bottom=0.11, top=0.9)
+    return fig
+
+
+def root_locus_figure(locus: RootLocus):
+    """The eigenvalues at the onset instant as friction rises: the complex plane, and the
+    frequencies and growth rates against friction (two modes meeting is mode coupling)."""
+    from matplotlib import cm, colors
+
+    fig, ax = subplots(1, 3, figsize=(13, 5.2))
+    f = locus.friction
+    values = locus.eigenvalues
+    # oscillatory modes only (a real eigenvalue has no pitch), above 10 Hz
+    upper = np.where(values.imag > 2 * np.pi * 10.0, values, np.nan + 0j)
+    norm = colors.Normalize(f.min(), f.max())
+    colours = cm.viridis(norm(f))
+    for k in range(f.size):
+        ax[0].scatter(upper[k].real, upper[k].imag / (2e3 * np.pi), color=colours[k], s=7, zorder=2)
+    for axis in ax[1:]:
+        for k in range(upper.shape[1]):
+            y = upper[:, k].imag / (2e3 * np.pi) if axis is ax[1] else upper[:, k].real
+            axis.plot(f, y, ".", color="0.7", ms=2.5, zorder=1)
+    branches = ((locus.onset_branch, "tab:red", "the mode that goes unstable"),
+                (locus.partner_branch, "tab:blue", "the mode nearest it in frequency at the onset"))
+    for branch, colour, label in branches:
+        if branch is None:
+            continue
+        ax[0].plot(branch.real, branch.imag / (2e3 * np.pi), color=colour, lw=1.2, label=label, zorder=3)
+        ax[1].plot(f, branch.imag / (2e3 * np.pi), color=colour, lw=1.4, label=label)
+        ax[2].plot(f, branch.real, color=colour, lw=1.4, label=label)
+    ax[0].axvline(0.0, color="k", lw=0.8)
+    ax[0].set_xscale("symlog", linthresh=10.0)
+    ax[0].set_xlabel("Re λ (1/s; symlog, linear within ±10)")
+    ax[0].set_ylabel("Im λ / 2π (kHz)")
+    ax[0].set_ylim(bottom=0)
+    ax[0].set_title("(a) oscillatory eigenvalues, coloured by friction", fontsize=9)
+    fig.colorbar(cm.ScalarMappable(norm=norm, cmap="viridis"), ax=ax[0], label=locus.key)
+    if locus.coupled_modes_Hz is not None and np.all(np.isfinite(locus.coupled_modes_Hz)):
+        for i, value in enumerate(locus.coupled_modes_Hz):
+            ax[1].axhline(value / 1e3, color="0.35", ls="--", lw=0.9,
+                          label="frictionless modes nearest the onset mode" if i == 0 else None)
+    ax[1].set_xlabel(locus.key)
+    ax[1].set_ylabel("frequency (kHz)")
+    ax[1].set_ylim(bottom=0)
+    ax[1].set_title("(b) frequencies (grey: all modes)", fontsize=9)
+    ax[2].axhline(0.0, color="k", lw=0.8)
+    ax[2].axhline(SELF_EXCITED_GROWTH_1_S, color="tab:red", lw=0.8, ls=":",
+                  label=f"self-excited from {SELF_EXCITED_GROWTH_1_S:g} 1/s")
+    ax[2].set_yscale("symlog", linthresh=10.0)
+    ax[2].set_xlabel(locus.key)
+    ax[2].set_ylabel("growth rate Re λ (1/s; symlog)")
+    ax[2].set_title("(c) growth rates", fontsize=9)
+    if locus.critical is not None:
+        for axis in ax[1:]:
+            axis.axvline(locus.critical, color="k", ls=":", lw=1.0, label=f"critical {locus.critical:.3g}")
+    handles = {}
+    for axis in ax:
+        for handle, label in zip(*axis.get_legend_handles_labels()):
+            handles.setdefault(label, handle)
+    fig.legend(handles.values(), handles.keys(), loc="lower center", ncol=3, fontsize=8, frameon=False)
+    fig.suptitle(f"Root locus at t = {locus.time_s:.3f} s of the gait (the instant that self-excites first) "
+                 f"as {locus.key} rises", fontsize=10)
+    fig.subplots_adjust(left=0.05, right=0.98, bottom=0.25, top=0.88, wspace=0.38)
+    return fig
+
+
 def write_stability(m: StabilityMap, out, *, critical: CriticalFriction | None = None,
                     calibration: DampingCalibration | None = None, run_track=None,
+                    modes: list[ModeTable] | None = None, locus: RootLocus | None = None,
                     overwrite: bool = False) -> Path:
-    """``out/`` with stability.csv, stability.json and stability.png (see ``figure``).
+    """``out/`` with stability.csv, stability.json and stability.png (see ``figure``); with
+    ``modes``, modes.csv and modes.png; with ``locus``, root_locus.png.
     ``run_track`` is an optional (time_s, f0_Hz) of a simulated run to overlay."""
     summary = m.summary()
     if critical is not None:
         summary["critical_friction"] = critical.summary()
     if calibration is not None:
         summary["calibration"] = calibration.summary()
+    if locus is not None:
+        summary["root_locus"] = {"time_s": locus.time_s, "key": locus.key,
+                                 "friction_range": [float(locus.friction[0]), float(locus.friction[-1])],
+                                 "points": int(locus.friction.size),
+                                 "frictionless_pair_nearest_onset_Hz": locus.coupled_modes_Hz}
+    title = (f"Modes of steady sliding — {m.settings.get('stem') or 'rigid stem'}; "
+             f"{m.settings['friction']['law']} friction")
 
     def fill(folder):
         (folder / "stability.csv").write_text(stability_csv(m))
         (folder / "stability.json").write_text(files.to_json(summary))
         write_png(lambda: stability_figure(m, critical, run_track), folder / "stability.png")
+        if modes:
+            (folder / "modes.csv").write_text(modes_csv(modes))
+            write_png(lambda: modes_figure(modes, title), folder / "modes.png")
+        if locus is not None:
+            write_png(lambda: root_locus_figure(locus), folder / "root_locus.png")
 
     return files.write_folder(out, fill, overwrite=overwrite)
 
 
+ROOT_LOCUS_POINTS = 121
+ROOT_LOCUS_REACH = 1.6       # the locus runs from the search's low end to this multiple of the onset
+
+
+def onset_root_locus(cfg, critical: CriticalFriction, gait=None) -> RootLocus | None:
+    """The root locus at the instant that self-excites first, through the critical friction."""
+    from ..inputs.gait import gait_from_config
+
+    if critical.value is None or critical.at_time_s is None:
+        return None
+    top = min(critical.search[1], ROOT_LOCUS_REACH * critical.value)
+    frictions = np.linspace(critical.search[0], top, ROOT_LOCUS_POINTS)
+    return root_locus(cfg, gait or gait_from_config(cfg.gait), critical.at_time_s, frictions,
+                      lambda c, f: scaled_friction(c, f, critical.dynamic_ratio), critical.value)
+
+
+def _mode_lines(tables: list[ModeTable]) -> list[str]:
+    lines = []
+    for table in tables:
+        k = int(np.argmax(table.growth_rate_1_s))
+        body = "stem" if table.stem_energy_share[k] > 0.5 else "head"
+        lines.append(f"modes at t = {table.time_s:.4g} s: {table.frequency_Hz.size} eigenpairs; the least stable "
+                     f"{table.frequency_Hz[k]:.0f} Hz, growth {table.growth_rate_1_s[k]:.3g} 1/s, "
+                     f"{100 * max(table.head_energy_share[k], table.stem_energy_share[k]):.0f} % of its energy "
+                     f"in the {body}")
+    return lines
+
+
 def stability_report(config=None, *, overrides=None, out, points: int = DEFAULT_POINTS,
                      run_path=None, find_critical: bool = False,
-                     target_friction: float | None = None, overwrite: bool = False):
+                     target_friction: float | None = None, modes_at_s=(), overwrite: bool = False):
     """``squeaklab stability``: the map (with the calibrated damping when ``target_friction``
-    is given), optionally the critical friction and a run's f0 overlay, written to ``out``.
+    is given), optionally the critical friction with its root locus, every mode at the
+    instants ``modes_at_s``, and a run's f0 overlay, written to ``out``.
     Returns (folder, summary lines)."""
+    from ..inputs.gait import gait_from_config
+
     cfg = resolve_config(config, overrides)
+    gait = gait_from_config(cfg.gait)
+    instants = [argument("modes_at", t, low=0.0, high=gait.period_s, unit="s") for t in modes_at_s or ()]
     files.check_output(out, overwrite=overwrite, folder=True,
                        inputs=[p for p in (config if isinstance(config, (str, Path)) else None,
                                            run_path) if p is not None])
@@ -151,8 +321,8 @@ def stability_report(config=None, *, overrides=None, out, points: int = DEFAULT_
         calibration = calibrate_damping(target_friction, cfg, points=points)
         cfg = cfg.with_values({"support.damping_N_s_m": calibration.damping_N_s_m})
         found = calibration.critical
-        onset = (f"puts the critical static friction at {found.value:.3g}" if found.value is not None
-                 else f"leaves the critical static friction unfound ({found.status})")
+        onset = (f"puts the critical {found.key} at {found.value:.3g}" if found.value is not None
+                 else f"leaves the critical {found.key} unfound ({found.status})")
         lines.append(f"support.damping_N_s_m = {calibration.damping_N_s_m:.5g} N s/m {onset}; as a modal "
                      f"damping ratio of the pendulum mode that is {calibration.modal_damping_ratio:.3g} at the "
                      f"onset ({calibration.pendulum_frequency_Hz:.0f} Hz)")
@@ -168,11 +338,18 @@ def stability_report(config=None, *, overrides=None, out, points: int = DEFAULT_
     else:
         lines.append(f"stable over the whole gait; the least stable mode decays at "
                      f"{-s['max_growth_rate_1_s']:.3g} 1/s (t = {s['max_growth_time_s']:.3f} s{where})")
+    mechanisms = s["self_excited_mechanism_fraction"]
+    if any(mechanisms.values()):
+        lines.append("self-excited by " + ", ".join(f"{name} over {100 * share:.1f} % of the gait"
+                                                    for name, share in mechanisms.items() if share))
     if critical is not None and calibration is None:
-        lines.append(f"critical static friction {critical.value:.3g} (c_d = {critical.dynamic_ratio:.3g} c_f), "
-                     f"first unstable at t = {critical.at_time_s:.3f} s" if critical.value is not None
-                     else f"critical static friction: {critical.status} "
-                          f"({critical.search[0]:g} to {critical.search[1]:g})")
+        onset_at = (f", first self-excited at t = {critical.at_time_s:.3f} s"
+                    + (f", {critical.frequency_Hz:.0f} Hz" if critical.frequency_Hz is not None else "")
+                    if critical.value is not None else f" ({critical.search[0]:g} to {critical.search[1]:g})")
+        lines.append(critical_text(critical) + onset_at)
+    locus = onset_root_locus(cfg, critical, gait) if critical is not None else None
+    modes = modes_at(cfg, gait, instants) if instants else None
+    lines += _mode_lines(modes or [])
     path = write_stability(m, out, critical=critical, calibration=calibration, run_track=track,
-                           overwrite=overwrite)
+                           modes=modes, locus=locus, overwrite=overwrite)
     return path, lines

@@ -6,9 +6,11 @@ submitted. Cases are submitted longest first (estimated from the simulated time,
 sample rate and the static friction, which sets how stiff the stick phases are) so that the
 last minutes are not spent waiting on one long case.
 
-``critical``: per design (each combination of the swept keys), the static friction at which
-the design starts to squeak, by bisection on ``friction.static`` with ``friction.dynamic`` at
-the base config's ratio to it; ``summary.csv`` then has one row per design. By the
+``critical``: per design (each combination of the swept keys), the friction at which the
+design starts to squeak, by bisection on the coefficient of its friction law
+(``friction.static`` with ``friction.dynamic`` at the base config's ratio to it for Stribeck,
+``friction.dynamic`` for Coulomb; the ``friction_key`` column names it); ``summary.csv``
+then has one row per design. By the
 ``linear`` method (the default) the bisection runs on the stability map (the onset of
 self-excitation, with the instant of the gait and the frequency where it starts; a fraction
 of a second per design). By the ``time`` method each trial is a full simulation judged by the
@@ -24,7 +26,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..base.errors import ParameterError, SqueaklabError
-from ..inputs.parameters import dynamic_to_static_ratio
+from ..inputs.parameters import dynamic_to_static_ratio, friction_search_key, friction_values
 from .executors import open_executor
 from .spec import Case, SweepSpec
 from .store import SweepStore
@@ -35,9 +37,9 @@ DEFAULT_FRICTION_TOLERANCE = 0.01
 METHODS = ("linear", "time")
 HEARTBEAT_S = 2.0          # progress is reported at least this often while cases run
 # summary.csv of a critical-friction sweep: one row per design, after the swept keys
-CRITICAL_COLUMNS = ("method", "critical_friction", "status", "bracket_low", "bracket_high", "tolerance",
+CRITICAL_COLUMNS = ("method", "friction_key", "critical_friction", "status", "bracket_low", "bracket_high", "tolerance",
                     "dynamic_ratio", "evaluations", "onset_time_s", "onset_frequency_Hz",
-                    "f0_dominant_at_onset_Hz", "linear_critical_friction", "linear_status")
+                    "onset_mechanism", "f0_dominant_at_onset_Hz", "linear_critical_friction", "linear_status")
 
 
 @dataclass
@@ -146,9 +148,11 @@ def _linear_onset(design: Case, search: CriticalSearch) -> dict:
     from ..linear.stability import critical_friction
 
     found = critical_friction(design.config, search=(search.low, search.high), tolerance=search.tolerance)
-    return {"critical_friction": found.value, "status": found.status, "dynamic_ratio": found.dynamic_ratio,
+    return {"friction_key": found.key, "critical_friction": found.value, "status": found.status,
+            "dynamic_ratio": found.dynamic_ratio,
             "bracket_low": None if found.value is None else max(search.low, found.value - search.tolerance),
-            "bracket_high": found.value, "onset_time_s": found.at_time_s, "onset_frequency_Hz": found.frequency_Hz}
+            "bracket_high": found.value, "onset_time_s": found.at_time_s, "onset_frequency_Hz": found.frequency_Hz,
+            "onset_mechanism": found.mechanism}
 
 
 def _linear_search(spec: SweepSpec, search: CriticalSearch, progress) -> list[dict]:
@@ -166,6 +170,7 @@ def _linear_search(spec: SweepSpec, search: CriticalSearch, progress) -> list[di
 def _critical_search(executor, spec: SweepSpec, store: SweepStore, search: CriticalSearch, window: int,
                      keep_runs: bool, progress) -> tuple[list[Case], list[dict]]:
     ratio = dynamic_to_static_ratio(spec.base)
+    key = friction_search_key(spec.base)
     designs = spec.cases()
     state = [{"design": d, "low": search.low, "high": search.high, "status": None, "trials": {},
               "next": [search.low, search.high]} for d in designs]
@@ -173,8 +178,8 @@ def _critical_search(executor, spec: SweepSpec, store: SweepStore, search: Criti
     total = per_design * len(designs)
 
     def trial(design: Case, friction: float) -> Case:
-        settings = {**design.settings, "friction.static": round(friction, 12),
-                    "friction.dynamic": round(ratio * friction, 12)}
+        values = friction_values(design.config, friction, ratio)
+        settings = {**design.settings, **{k: round(v, 12) for k, v in values.items()}}
         return spec.case(design.index, settings)
 
     all_cases: list[Case] = []
@@ -192,7 +197,7 @@ def _critical_search(executor, spec: SweepSpec, store: SweepStore, search: Criti
                 continue
             errors = [f for f in evaluated if st["trials"][f].get("error")]
             if errors:
-                st["status"] = f"error at friction.static = {errors[0]:g}: {st['trials'][errors[0]]['error']}"
+                st["status"] = f"error at {key} = {errors[0]:g}: {st['trials'][errors[0]]['error']}"
                 continue
             if len(evaluated) == 2:                 # the bracket's ends
                 if st["trials"][search.low]["squeaks"]:
@@ -215,12 +220,13 @@ def _critical_search(executor, spec: SweepSpec, store: SweepStore, search: Criti
         found = st["status"] == "found"
         onset = st["trials"].get(st["high"], {}) if found else {}
         linear = _linear_onset(st["design"], search)
-        rows.append({**st["design"].settings, "method": "time",
+        rows.append({**st["design"].settings, "method": "time", "friction_key": key,
                      "critical_friction": st["high"] if found else None,
                      "status": st["status"], "bracket_low": st["low"] if found else None,
                      "bracket_high": st["high"] if found else None, "tolerance": search.tolerance,
-                     "dynamic_ratio": ratio, "evaluations": len(st["trials"]),
+                     "dynamic_ratio": ratio if key == "friction.static" else None, "evaluations": len(st["trials"]),
                      "onset_time_s": linear["onset_time_s"], "onset_frequency_Hz": linear["onset_frequency_Hz"],
+                     "onset_mechanism": linear["onset_mechanism"],
                      "f0_dominant_at_onset_Hz": onset.get("f0_dominant_Hz"),
                      "linear_critical_friction": linear["critical_friction"], "linear_status": linear["status"]})
     return all_cases, rows
@@ -246,7 +252,8 @@ def run_sweep(spec: SweepSpec, out, *, executor: str = "process", workers: int |
     keep_runs : bool
         Also keep every case's result file in ``out/runs/``.
     critical : CriticalSearch, optional
-        Per design, bisect ``friction.static`` for the time-domain squeak onset.
+        Per design, bisect the friction law's coefficient (``friction.static`` for Stribeck,
+        ``friction.dynamic`` for Coulomb) for the squeak onset.
     progress : callable(done, total, label), optional
 
     Returns
@@ -260,12 +267,10 @@ def run_sweep(spec: SweepSpec, out, *, executor: str = "process", workers: int |
 
     if critical is not None:
         critical.check()
-        if "friction.static" in spec.keys or "friction.dynamic" in spec.keys:
-            raise ParameterError("critical_friction", True, "searches friction.static itself; do not also "
-                                 "sweep friction.static or friction.dynamic")
-        if spec.base.friction.law != "stribeck":
-            raise SqueaklabError(f"friction.law = {spec.base.friction.law!r}: the critical friction is "
-                                 "searched on the stribeck law")
+        key = friction_search_key(spec.base)
+        if "friction.static" in spec.keys or "friction.dynamic" in spec.keys or "friction.law" in spec.keys:
+            raise ParameterError("critical_friction", True, f"searches {key} itself; do not also sweep "
+                                 "friction.static, friction.dynamic or friction.law")
     store = SweepStore(out, spec, critical.as_dict() if critical else None)
     with open_executor(executor, workers, scheduler) as (pool, run_info):
         store.open()

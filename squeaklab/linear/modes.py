@@ -1,0 +1,253 @@
+"""The modes behind the stability map: linearisation at frozen instants, every eigenpair at an
+instant (``modes_at``: what ``--modes-at`` writes), and the root locus of a friction search.
+
+With a rigid stem the state is the head's (6: three pairs of modes, the normal Hertz mode
+and two tangential pendulum modes); with a compliant stem it is the head's and the stem
+body's (12: six pairs). Each eigenpair's kinetic energy is split between head and stem, so a
+user can see which body a mode lives in and which two modes friction couples.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core import layout as L
+from ..core.linear import NO_LOAD
+from ..inputs.gait import Gait
+from ..inputs.parameters import derive, model_vector, stem_vector
+
+# an eigenvalue is oscillatory when its imaginary part exceeds this fraction of its modulus
+OSCILLATORY = 1e-9
+
+
+def frozen_forcing(gait: Gait, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The load (N, 3) and head angular velocity (N, 3) of ``gait`` at instants ``t``."""
+    from .. import core
+
+    table, knots_per_s = gait.forcing_table()
+    forcing = np.empty((t.size, L.N_FORCING))
+    core.eval_forcing_many(t, table, knots_per_s, forcing)
+    return (np.ascontiguousarray(forcing[:, L.FORCING_LOAD:L.FORCING_LOAD + 3]),
+            np.ascontiguousarray(forcing[:, L.FORCING_OMEGA:L.FORCING_OMEGA + 3]))
+
+
+@dataclass
+class Linearisation:
+    """Steady-sliding equilibria and their Jacobians at N instants (state size 6, or 12 with
+    a compliant stem), under the frozen load, angular velocity and delta-dot(-) given."""
+    equilibria: np.ndarray          # (N, n)
+    jacobians: np.ndarray           # (N, n, n)
+    in_contact: np.ndarray          # (N,) bool
+    sticking: np.ndarray            # (N,) bool: no steady sliding exists
+    model: np.ndarray
+    stem: np.ndarray | None
+    load: np.ndarray
+    omega: np.ndarray
+    impact: np.ndarray
+
+    def jacobians_with(self, model: np.ndarray) -> np.ndarray:
+        """The Jacobians at the same equilibria under another parameter vector (e.g. friction
+        switched off: the modes that friction couples)."""
+        from .. import core
+
+        out = np.zeros_like(self.jacobians)
+        for i in np.flatnonzero(self.in_contact):
+            core.jacobian(self.equilibria[i], self.load[i], self.omega[i], float(self.impact[i]), model,
+                          self.stem, out[i])
+        return out
+
+
+def linearise(cfg, load: np.ndarray, omega: np.ndarray, impact: np.ndarray) -> Linearisation:
+    """The steady-sliding equilibrium and the analytic Jacobian at each row of frozen ``load``
+    (N, 3), ``omega`` (N, 3) and delta-dot(-) ``impact`` (N,)."""
+    from .. import core
+
+    model, stem = model_vector(cfg), stem_vector(cfg)
+    count = load.shape[0]
+    n = L.N_Y_RIGID if stem is None else L.N_Y_COMPLIANT
+    equilibria = np.zeros((count, n))
+    jacobians = np.zeros((count, n, n))
+    in_contact = np.zeros(count, dtype=bool)
+    sticking = np.zeros(count, dtype=bool)
+    for i in range(count):
+        used = core.steady_sliding_state(load[i], omega[i], model, stem, equilibria[i])
+        if used < 0:        # no net load (the head floats), or no steady sliding (it sticks)
+            sticking[i] = used != NO_LOAD
+            equilibria[i] = 0.0
+            continue
+        core.jacobian(equilibria[i], load[i], omega[i], float(impact[i]), model, stem, jacobians[i])
+        in_contact[i] = True
+    return Linearisation(equilibria, jacobians, in_contact, sticking, model, stem, load, omega, impact)
+
+
+def frictionless(model: np.ndarray) -> np.ndarray:
+    """The parameter vector with friction switched off."""
+    free = model.copy()
+    free[L.FRICTION_LAW] = L.FRICTION_NONE
+    return free
+
+
+def modal_frequencies_Hz(jacobian: np.ndarray) -> np.ndarray:
+    """The oscillatory modes' frequencies (Im lambda / 2 pi > 0), ascending."""
+    values = np.linalg.eigvals(jacobian)
+    return np.sort(values.imag[values.imag > OSCILLATORY * np.abs(values)] / (2 * math.pi))
+
+
+def nearest_pair_Hz(frequencies_Hz: np.ndarray, target_Hz: float) -> tuple[float, float]:
+    """The two frequencies nearest to ``target_Hz``, lower first (NaN when fewer than two)."""
+    if frequencies_Hz.size < 2:
+        return math.nan, math.nan
+    nearest = np.sort(frequencies_Hz[np.argsort(np.abs(frequencies_Hz - target_Hz))[:2]])
+    return float(nearest[0]), float(nearest[1])
+
+
+def _principal_direction(shape: np.ndarray) -> np.ndarray:
+    """The real unit vector along the longest axis of the ellipse a complex 3-vector traces."""
+    phase = 0.5 * np.angle(np.sum(shape * shape))
+    direction = np.real(shape * np.exp(-1j * phase))
+    norm = np.linalg.norm(direction)
+    if norm == 0.0:
+        return np.zeros(3)
+    direction = direction / norm
+    return direction if direction[np.argmax(np.abs(direction))] > 0 else -direction
+
+
+@dataclass
+class ModeTable:
+    """Every eigenpair at one instant (one row per complex-conjugate pair, or per real
+    eigenvalue), most unstable first."""
+    time_s: float
+    frequency_Hz: np.ndarray            # Im lambda / 2 pi (0 for a real eigenvalue)
+    growth_rate_1_s: np.ndarray         # Re lambda
+    damping_ratio: np.ndarray           # -Re lambda / |lambda|
+    head_energy_share: np.ndarray       # m_h |v_h|^2 / (m_h |v_h|^2 + m_s |v_s|^2) of the mode
+    stem_energy_share: np.ndarray
+    direction: np.ndarray               # (k, 3): principal direction of the dominant body's motion
+    normal_share: np.ndarray            # (direction . n)^2, n the contact normal
+    in_contact: bool
+    compliant: bool
+
+    COLUMNS = ("time_s", "mode", "frequency_Hz", "growth_rate_1_s", "damping_ratio", "head_energy_share",
+               "stem_energy_share", "main_body", "direction_x", "direction_y", "direction_z",
+               "normal_share")
+
+    def rows(self) -> list[list]:
+        out = []
+        for k in range(self.frequency_Hz.size):
+            body = "stem" if self.stem_energy_share[k] > 0.5 else "head"
+            out.append([self.time_s, k + 1, self.frequency_Hz[k], self.growth_rate_1_s[k],
+                        self.damping_ratio[k], self.head_energy_share[k], self.stem_energy_share[k], body,
+                        *self.direction[k], self.normal_share[k]])
+        return out
+
+
+def mode_table(time_s: float, jacobian: np.ndarray, equilibrium: np.ndarray, head_mass_kg: float,
+               stem_mass_kg: float | None, in_contact: bool = True) -> ModeTable:
+    """The eigenpairs of one Jacobian, with the energy split between head and stem body."""
+    values, vectors = np.linalg.eig(jacobian)
+    keep = values.imag >= -OSCILLATORY * np.abs(values)     # one of each conjugate pair
+    values, vectors = values[keep], vectors[:, keep]
+    order = np.argsort(-values.real)
+    values, vectors = values[order], vectors[:, order]
+    head_velocity = vectors[L.Y_HEAD_VELOCITY:L.Y_HEAD_VELOCITY + 3]
+    head_energy = head_mass_kg * np.sum(np.abs(head_velocity) ** 2, axis=0)
+    compliant = stem_mass_kg is not None
+    if compliant:
+        stem_velocity = vectors[L.Y_STEM_VELOCITY:L.Y_STEM_VELOCITY + 3]
+        stem_energy = stem_mass_kg * np.sum(np.abs(stem_velocity) ** 2, axis=0)
+    else:
+        stem_energy = np.zeros(values.size)
+    total = np.maximum(head_energy + stem_energy, 1e-300)
+    r = np.linalg.norm(equilibrium[:3])
+    normal = equilibrium[:3] / r if r > 0 else np.zeros(3)
+    directions = np.zeros((values.size, 3))
+    for k in range(values.size):
+        start = L.Y_STEM_POSITION if compliant and stem_energy[k] > head_energy[k] else L.Y_HEAD_POSITION
+        directions[k] = _principal_direction(vectors[start:start + 3, k])
+    frequency = np.where(values.imag > OSCILLATORY * np.abs(values), values.imag / (2 * math.pi), 0.0)
+    return ModeTable(float(time_s), frequency, values.real, -values.real / np.maximum(np.abs(values), 1e-300),
+                     head_energy / total, stem_energy / total, directions, (directions @ normal) ** 2,
+                     bool(in_contact), compliant)
+
+
+def modes_at(cfg, gait: Gait, times, impact_velocity_m_s: float | None = None) -> list[ModeTable]:
+    """Every eigenpair of the steady-sliding state at each of ``times`` (s) of ``gait``."""
+    t = np.atleast_1d(np.asarray(times, dtype=float))
+    load, omega = frozen_forcing(gait, t)
+    impact = np.full(t.size, impact_velocity_m_s or cfg.contact.reference_impact_velocity_m_s)
+    lin = linearise(cfg, load, omega, impact)
+    stem_mass = cfg.stem.mass_kg if lin.stem is not None else None
+    head_mass = derive(cfg).head_mass_kg
+    return [mode_table(t[i], lin.jacobians[i], lin.equilibria[i], head_mass, stem_mass, lin.in_contact[i])
+            for i in range(t.size)]
+
+
+@dataclass
+class RootLocus:
+    """The eigenvalues at one instant of the gait as the searched friction coefficient rises."""
+    time_s: float
+    key: str
+    friction: np.ndarray                # (K,)
+    eigenvalues: np.ndarray             # (K, n) complex; NaN where there is no steady sliding
+    critical: float | None
+    coupled_modes_Hz: tuple[float, float] | None    # the frictionless pair nearest the onset mode
+    onset_branch: np.ndarray | None = None          # (K,): the mode that goes unstable, followed by continuity
+    partner_branch: np.ndarray | None = None        # (K,): the mode nearest it in frequency at the onset
+
+
+def follow_branch(eigenvalues: np.ndarray, start: int, value: complex) -> np.ndarray:
+    """One eigenvalue per row of ``eigenvalues`` (K, n): ``value`` at row ``start``, then the
+    nearest one row by row in both directions (a mode followed as a parameter changes)."""
+    branch = np.full(eigenvalues.shape[0], np.nan + 0j)
+    branch[start] = value
+    for rows in (range(start + 1, eigenvalues.shape[0]), range(start - 1, -1, -1)):
+        previous = value
+        for k in rows:
+            candidates = eigenvalues[k][np.isfinite(eigenvalues[k])]
+            if candidates.size == 0:
+                continue
+            previous = candidates[np.argmin(np.abs(candidates - previous))]
+            branch[k] = previous
+    return branch
+
+
+def root_locus(cfg, gait: Gait, time_s: float, frictions, with_friction, critical: float | None = None,
+               impact_velocity_m_s: float | None = None) -> RootLocus:
+    """Eigenvalues of the steady-sliding state at ``time_s`` for each friction of ``frictions``;
+    ``with_friction(cfg, friction)`` gives the config at that friction (the search's rule)."""
+    from ..inputs.parameters import friction_search_key
+
+    friction = np.asarray(frictions, dtype=float)
+    load, omega = frozen_forcing(gait, np.array([float(time_s)]))
+    impact = np.array([impact_velocity_m_s or cfg.contact.reference_impact_velocity_m_s])
+    n = L.N_Y_RIGID if cfg.stem.model == "rigid" else L.N_Y_COMPLIANT
+    eigenvalues = np.full((friction.size, n), np.nan + 0j)
+    for k, value in enumerate(friction):
+        lin = linearise(with_friction(cfg, float(value)), load, omega, impact)
+        if lin.in_contact[0]:
+            eigenvalues[k] = np.linalg.eigvals(lin.jacobians[0])
+    locus = RootLocus(float(time_s), friction_search_key(cfg), friction, eigenvalues, critical, None)
+    if critical is None:
+        return locus
+    lin = linearise(with_friction(cfg, float(critical)), load, omega, impact)
+    if not lin.in_contact[0]:
+        return locus
+    values = np.linalg.eigvals(lin.jacobians[0])
+    upper = values[values.imag > OSCILLATORY * np.abs(values)]
+    onset = upper[np.argmax(upper.real)]
+    free = lin.jacobians_with(frictionless(lin.model))[0]
+    locus.coupled_modes_Hz = nearest_pair_Hz(modal_frequencies_Hz(free), onset.imag / (2 * math.pi))
+    # follow both from the locus row nearest the critical friction
+    start = int(np.argmin(np.abs(friction - critical)))
+    row = eigenvalues[start]
+    row_upper = np.where(row.imag > OSCILLATORY * np.abs(row), row, np.nan + 0j)
+    mine = int(np.nanargmin(np.abs(row_upper - onset)))
+    others = np.abs(row_upper.imag - row_upper[mine].imag)
+    others[mine] = np.nan
+    upper_rows = np.where(eigenvalues.imag > OSCILLATORY * np.abs(eigenvalues), eigenvalues, np.nan + 0j)
+    locus.onset_branch = follow_branch(upper_rows, start, row_upper[mine])
+    if np.any(np.isfinite(others)):
+        locus.partner_branch = follow_branch(upper_rows, start, row_upper[int(np.nanargmin(others))])
+    return locus
