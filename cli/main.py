@@ -31,7 +31,7 @@ FLAGS = {"path": "--out", "overwrite=True": "--overwrite", "source": "--config",
          "target_friction": "--calibrate-damping", "params": "--param", "spec": "--spec",
          "yes=True": "--yes", "executor": "--executor", "workers": "--workers", "scheduler": "--scheduler",
          "out": "--out", "critical_friction": "--critical-friction", "friction_range": "--friction-range",
-         "tolerance": "--tolerance", "modes_at": "--modes-at", "voicing_db": "--voicing-db", "critical_method": "--critical-friction-method", "run_paths": "RUN.npz", "recording_paths": "--recording FILE"}
+         "tolerance": "--tolerance", "modes_at": "--modes-at", "body": "--body", "voicing_db": "--voicing-db", "critical_method": "--critical-friction-method", "run_paths": "RUN.npz", "recording_paths": "--recording FILE"}
 SIGNAL_EXIT = {signal.SIGINT: 130, signal.SIGTERM: 143}
 
 # option declarations shared by several commands
@@ -40,6 +40,8 @@ SET_OPTION = typer.Option([], "--set", "-s", metavar="SECTION.KEY=VALUE",
                           help="Override one config value (repeatable; each key once).")
 OVERWRITE_OPTION = typer.Option(False, "--overwrite", metavar="", help="Replace an existing output.")
 QUIET_OPTION = typer.Option(False, "--quiet", "-q", metavar="", help="No progress (the result line stays).")
+BODY_OPTION = typer.Option("head", "--body", metavar="head|stem",
+                           help="Whose vibration: the head's, or the stem body's (a run with stem.model = compliant).")
 
 
 def _plain_argument_help() -> None:
@@ -150,12 +152,12 @@ def simulate_command(
 
 
 def _write_listening(run, source: Path, out: Optional[str], *, axis="principal", repeat=1,
-                     rate=48_000, gain=None, pcm16=False, overwrite=False, inputs=()) -> None:
+                     rate=48_000, gain=None, pcm16=False, overwrite=False, inputs=(), body="head") -> None:
     from squeaklab.sound.listening import write_listening
 
     listening, wav_path, sidecar = write_listening(
         run, source, out, axis=axis, repeat=repeat, rate=rate, gain_m_s2_per_full_scale=gain, pcm16=pcm16,
-        overwrite=overwrite, inputs=inputs)
+        overwrite=overwrite, inputs=inputs, body=body)
     if listening.clipped_samples:
         typer.echo(f"warning: {listening.clipped_samples} samples clipped at the fixed gain "
                    f"{listening.gain_m_s2_per_full_scale:g} m/s² per full scale", err=True)
@@ -179,14 +181,15 @@ def listen_command(
     gain: Optional[float] = typer.Option(None, "--gain", metavar="M/S²",
                                          help="Fixed scale, m/s² per full scale (default: peak at -1 dBFS)."),
     pcm16: bool = typer.Option(False, "--pcm16", metavar="", help="16-bit with TPDF dither (default 24-bit)."),
+    body: str = BODY_OPTION,
     overwrite: bool = OVERWRITE_OPTION,
 ) -> None:
-    """Write a WAV of the head vibration (and a JSON sidecar with the scale) to listen to."""
+    """Write a WAV of the head (or stem) vibration and a JSON sidecar with the scale, to listen to."""
     from squeaklab.simulation.result import load_result
 
     run = load_result(run_path)
     _write_listening(run, run_path, out, axis=axis, repeat=repeat, rate=rate, gain=gain,
-                     pcm16=pcm16, overwrite=overwrite)
+                     pcm16=pcm16, overwrite=overwrite, body=body)
 
 
 @app.command("analyze")
@@ -202,6 +205,7 @@ def analyze_command(
     voicing_db: Optional[float] = typer.Option(None, "--voicing-db", metavar="DB",
                                                help="Recordings: how far a frame's strongest harmonic must stand above "
                                                     "its local floor to count as a tone [default: 15]."),
+    body: str = BODY_OPTION,
     overwrite: bool = OVERWRITE_OPTION,
     quiet: bool = QUIET_OPTION,
 ) -> None:
@@ -209,7 +213,7 @@ def analyze_command(
     from squeaklab.report.run_report import analyze_source
 
     path, line = analyze_source(source, out, at_s=at, channel=channel, overwrite=overwrite, voicing_db=voicing_db,
-                                progress=_progress("analyze", quiet))
+                                progress=_progress("analyze", quiet), body=body)
     _say(f"wrote {path}/ (report.html, report.md, summary.json, figures/): {line}")
 
 

@@ -246,7 +246,7 @@ def _run_info(run, vib: Vibration) -> RunInfo:
 
 def _squeak_numbers(squeak: SqueakAnalysis, vib: Vibration) -> SqueakNumbers:
     return SqueakNumbers(squeak.summary.as_dict(),
-                         f"head acceleration after the settled contact, high-passed at {GAIT_HIGHPASS_HZ:g} Hz, "
+                         f"{vib.body} acceleration after the settled contact, high-passed at {GAIT_HIGHPASS_HZ:g} Hz, "
                          "all three axes (summed power spectra)",
                          float(squeak.track.voiced.mean()), vib.principal_axis.tolist(),
                          vib.tangential_axes.tolist(), vib.mean_normal.tolist())

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .bands import GAIT_HIGHPASS_HZ
-from ..base.errors import SqueaklabError
+from ..base.errors import SqueaklabError, name
 
 SETTLE_HOLD_S = 0.010
 MIN_SETTLED_S = 0.05         # an f0 frame is 43 ms: less cannot be analysed
@@ -64,9 +64,13 @@ def principal_axis(vectors) -> np.ndarray:
     return axis if axis[np.argmax(np.abs(axis))] > 0 else -axis
 
 
+BODIES = ("head", "stem")
+
+
 @dataclass
 class Vibration:
-    """The settled, high-passed head acceleration of a run, and its axes."""
+    """The settled, high-passed acceleration of one body of a run (the head, or the stem body
+    of a compliant stem), and its axes."""
     acceleration_m_s2: np.ndarray        # (n, 3)
     sample_rate_Hz: float
     start_index: int                     # index of the first sample in the run
@@ -74,6 +78,7 @@ class Vibration:
     principal_axis: np.ndarray
     tangential_axes: np.ndarray          # (2, 3)
     mean_normal: np.ndarray
+    body: str = "head"
 
     @property
     def time_s(self) -> np.ndarray:
@@ -89,11 +94,27 @@ class Vibration:
         return self.acceleration_m_s2 @ axes.T, axes
 
 
-def vibration_of_run(run, min_settled_s: float = MIN_SETTLED_S) -> Vibration:
-    """Trim, high-pass and orient the head vibration of ``run`` (a Result)."""
+def body_acceleration(run, body: str = "head") -> np.ndarray:
+    """The acceleration of ``body`` ('head', or 'stem' for a run with a compliant stem), m/s²."""
+    from ..inputs.config import argument
+
+    argument("body", body, choices=BODIES)
+    if body == "head":
+        return run.acceleration_m_s2
+    if "stem_acceleration_m_s2" not in run.arrays:
+        raise SqueaklabError(f"{name('body')} = 'stem': this run has a rigid stem (stem.model = "
+                             f"{run.config.stem.model!r}); simulate with --set stem.model=compliant")
+    return run.stem_acceleration_m_s2
+
+
+def vibration_of_run(run, min_settled_s: float = MIN_SETTLED_S, body: str = "head") -> Vibration:
+    """Trim, high-pass and orient the vibration of ``body`` in ``run`` (a Result): the head,
+    or the stem body of a compliant stem (the part that radiates sound in a patient). The
+    settled contact, the axes and the contact normal are the head's in either case."""
+    acceleration = body_acceleration(run, body)
     fs = float(run.metadata["sample_rate_Hz"])
     start = settled_index(run.impact_velocity_m_s, run.penetration_m, fs)
-    settled = run.acceleration_m_s2[start:]
+    settled = acceleration[start:]
     if settled.shape[0] / fs < min_settled_s:
         raise SqueaklabError(f"the run holds {1e3 * settled.shape[0] / fs:.3g} ms of settled "
                              f"contact (from t = {run.time_s[start]:.4g} s); the analysis needs at "
@@ -111,4 +132,4 @@ def vibration_of_run(run, min_settled_s: float = MIN_SETTLED_S) -> Vibration:
     first /= np.linalg.norm(first)
     second = np.cross(normal, first)
     return Vibration(acc, fs, int(start), float(run.time_s[start]), principal,
-                     np.vstack([first, second]), normal)
+                     np.vstack([first, second]), normal, body)

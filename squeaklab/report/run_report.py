@@ -151,7 +151,7 @@ def run_document(a, source: str) -> Document:
         f"ideal joint {si(w.ideal_joint_J_per_cycle, 'J')} (ratio {number(w.ratio_to_ideal)}).",
     ])])
     squeak = squeak_section(a.squeak.summary, a.squeak_numbers.voiced_fraction,
-                            "the frame's RMS head acceleration (all three axes) is ≥ 1 m/s²")
+                            f"the frame's RMS {a.vibration.body} acceleration (all three axes) is ≥ 1 m/s²")
     squeak.blocks[-1].items.append(f"Signal: {a.squeak_numbers.signal}; so the pitch and the verdict do not "
                                    "depend on how the frame is oriented.")
     return Document("squeaklab report", [squeak, run, vib, penetration, stick, paths, loads])
@@ -161,9 +161,10 @@ RUN_FIGURES = (
     ("squeak", "The squeak per gait phase: f0 of the sounding frames (stance red, swing blue) with each "
                "phase's energy-weighted dominant f0 (dashed), its distribution, and the frame level against the "
                "voicing threshold with the load that decides the phases."),
-    ("spectrogram", "Total spectrogram of the head acceleration (the three axes' PSDs summed) over the settled "
+    ("spectrogram", "Total spectrogram of the acceleration (of the head, or of the stem body with --body stem; "
+                    "the three axes' PSDs summed) over the settled "
                     "contact, with the f0 track, 2 × f0 and 3 × f0, and the sounding intervals (green, top)."),
-    ("spectrogram_axes", "Spectrograms of the head acceleration along x, y and z, on one colour scale."),
+    ("spectrogram_axes", "Spectrograms of the same acceleration along x, y and z, on one colour scale."),
     ("gait_inputs", "Gait inputs: load on the head in the cup frame, flexion/abduction/rotation angles and the "
                     "head's angular velocity (compare Askari et al. 2014, Fig. 4)."),
     ("sliding_track", "Sliding track of the head point under the settled contact against the contact point path, "
@@ -255,13 +256,14 @@ def _write_report(out: Path, document: Document, figures: list[tuple[str, str]],
 
 
 def analyze_run_report(run, out, at_s: list[float] | None = None, overwrite: bool = False,
-                       source: str = "", progress=None) -> Path:
-    """Analyse a Result and write its report folder ``out``."""
+                       source: str = "", progress=None, body: str = "head") -> Path:
+    """Analyse a Result (the vibration of ``body``: 'head', or 'stem' with a compliant stem)
+    and write its report folder ``out``."""
     from ..analysis.run_analysis import analyze_run
     from ..analysis.vibration import vibration_of_run
 
     files.check_output(out, overwrite=overwrite, folder=True)
-    vibration = vibration_of_run(run)      # fails early (one line) for a run too short
+    vibration = vibration_of_run(run, body=body)      # fails early (one line) for a run too short
     at = resolve_at(at_s, vibration.start_s, float(run.time_s[-1]))
     a = analyze_run(run, at, vibration=vibration, progress=None if progress is None else
                     (lambda done, total, stage: progress(done, 2 * total, stage)))
@@ -357,13 +359,16 @@ def summary_line(summary: dict) -> str:
 
 def analyze_source(source: str | Path, out: str | Path | None = None, *, at_s=None,
                    channel: int | None = None, overwrite: bool = False, progress=None,
-                   voicing_db: float | None = None):
+                   voicing_db: float | None = None, body: str = "head"):
     """Report on a result file or a recording; returns (report folder, one-line summary).
     The folder defaults to ``<source>-report`` beside the source. ``voicing_db`` (recordings
-    only) is how far a frame's strongest harmonic must stand above its local floor."""
+    only) is how far a frame's strongest harmonic must stand above its local floor; ``body``
+    (results only) which body's vibration is analysed."""
     source = Path(source)
     out = Path(files.require_name(out)) if out is not None else source.with_name(f"{source.stem}-report")
     kind = source_kind(source)
+    if body != "head" and kind != "result":
+        raise SqueaklabError(f"{name('body')} = {body!r}: applies to simulation results; a recording is one signal")
     if voicing_db is not None and kind == "result":
         raise SqueaklabError(f"{name('voicing_db')}: applies to recordings; a run is judged at 20 dB (a "
                              "simulation has no noise floor to set it against)")
@@ -371,7 +376,7 @@ def analyze_source(source: str | Path, out: str | Path | None = None, *, at_s=No
     if kind == "result":
         from ..simulation.result import load_result
 
-        path = analyze_run_report(load_result(source), out, at_s, overwrite, str(source), progress)
+        path = analyze_run_report(load_result(source), out, at_s, overwrite, str(source), progress, body)
     else:
         from ..sound.recordings import read_recording
 

@@ -92,7 +92,7 @@ def _check(axis, repeat, rate, gain, peak_dbfs):
 
 def listening_signal(run, *, axis="principal", repeat: int = 1, rate: int = 48_000,
                      gain_m_s2_per_full_scale: float | None = None, peak_dbfs: float = -1.0,
-                     source: str = "", budget_MiB: float = 0.0) -> Listening:
+                     source: str = "", budget_MiB: float = 0.0, body: str = "head") -> Listening:
     """The processed sound of a run (see the module docstring), full scale = 1.
 
     Parameters
@@ -114,6 +114,9 @@ def listening_signal(run, *, axis="principal", repeat: int = 1, rate: int = 48_0
         Recorded in the sidecar.
     budget_MiB : float
         Memory the sound may take; 0 = half of this machine's memory.
+    body : {"head", "stem"}
+        Whose acceleration to sonify: the head's, or (with a compliant stem) the stem body's,
+        the part that radiates sound in a patient.
 
     Returns
     -------
@@ -124,7 +127,7 @@ def listening_signal(run, *, axis="principal", repeat: int = 1, rate: int = 48_0
     from ..analysis.vibration import SETTLE_HOLD_S, vibration_of_run
 
     _check(axis, repeat, rate, gain_m_s2_per_full_scale, peak_dbfs)
-    vib = vibration_of_run(run)
+    vib = vibration_of_run(run, body=body)
     signal, axes = vib.channels(axis)
     fs_run = vib.sample_rate_Hz
     seconds = repeat * signal.shape[0] / fs_run
@@ -150,7 +153,7 @@ def listening_signal(run, *, axis="principal", repeat: int = 1, rate: int = 48_0
         "squeaklab_version": __version__,
         "source_run": source,
         "source_duration_s": run.metadata["duration_s"],
-        "channels": axis, "channel_axes": axes.tolist(),
+        "body": body, "channels": axis, "channel_axes": axes.tolist(),
         "processing": [
             {"step": "trim", "start_s": vib.start_s,
              "why": f"starts at the settled contact (first onset followed by {1e3 * SETTLE_HOLD_S:g} ms of contact)"},
@@ -229,7 +232,7 @@ def check_listenable(duration_s: float) -> None:
 
 def write_listening(run, source: str | Path, out: str | Path | None = None, *, axis: str = "principal",
                     repeat: int = 1, rate: int = 48_000, gain_m_s2_per_full_scale: float | None = None,
-                    pcm16: bool = False, overwrite: bool = False, inputs=()):
+                    pcm16: bool = False, overwrite: bool = False, inputs=(), body: str = "head"):
     """The listening WAV of ``run`` (read from ``source``) and its sidecar.
 
     Parameters
@@ -239,7 +242,7 @@ def write_listening(run, source: str | Path, out: str | Path | None = None, *, a
         The run's file: names the default WAV (``audio_out/<stem>.wav``) and the sidecar's source.
     out : path, optional
         The WAV to write instead (a folder gets the default name inside).
-    axis, repeat, rate, gain_m_s2_per_full_scale
+    axis, repeat, rate, gain_m_s2_per_full_scale, body
         As for ``listening_signal``.
     pcm16 : bool
         16-bit with TPDF dither instead of 24-bit.
@@ -250,7 +253,8 @@ def write_listening(run, source: str | Path, out: str | Path | None = None, *, a
     """
     target = (default_wav_path(source) if out is None else files.output_path(out, default_wav_path(source).name))
     listening = listening_signal(run, axis=axis, repeat=repeat, rate=rate,
-                                 gain_m_s2_per_full_scale=gain_m_s2_per_full_scale, source=str(source))
+                                 gain_m_s2_per_full_scale=gain_m_s2_per_full_scale, source=str(source),
+                                 body=body)
     wav_path, sidecar = write_wav(listening, target, subtype="PCM_16" if pcm16 else "PCM_24",
                                   overwrite=overwrite, inputs=[source, *inputs])
     return listening, wav_path, sidecar
