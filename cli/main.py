@@ -283,9 +283,10 @@ def sweep_command(
     spec: Optional[Path] = typer.Option(None, "--spec", metavar="FILE",
                                         help="TOML sweep spec ([[axis]] entries; zip axes with keys = [...])."),
     critical: bool = typer.Option(False, "--critical-friction", metavar="",
-                                  help="Per design, find the static friction at which squeaking starts."),
+                                  help="Per design, find the friction at which squeaking starts "
+                                       "(friction.static for stribeck, friction.dynamic for coulomb)."),
     friction_range: str = typer.Option("0.02:0.6", "--friction-range", metavar="LOW:HIGH",
-                                       help="Static friction searched by --critical-friction."),
+                                       help="Friction searched by --critical-friction."),
     critical_method: str = typer.Option("linear", "--critical-friction-method", metavar="linear|time",
                                         help="linear: the stability map's onset of self-excitation per design; "
                                              "time: bisection on full simulations (the linear onset beside it)."),
@@ -325,13 +326,16 @@ def _critical_line(row: dict, keys: list[str]) -> str:
     design = ", ".join(f"{k} = {row[k]}" for k in keys) or "base design"
     def onset(value, status):
         return f"{value:.3g}" if value is not None else status
-    text = f"{design}: critical static friction {onset(row['critical_friction'], row['status'])} ({row['method']})"
+    text = (f"{design}: critical {row.get('friction_key', 'friction.static')} "
+            f"{onset(row['critical_friction'], row['status'])} ({row['method']})")
     if row["method"] == "time":
         text += f"; linear {onset(row['linear_critical_friction'], row['linear_status'])}"
     if row.get("onset_time_s") is not None:
         frequency = row.get("onset_frequency_Hz")
         text += f"; first self-excited at t = {row['onset_time_s']:.3f} s" + (
             f", {frequency:.0f} Hz" if frequency is not None else " (non-oscillatory)")
+        if row.get("onset_mechanism"):
+            text += f", {row['onset_mechanism']}"
     return text
 
 

@@ -278,3 +278,17 @@ def test_bad_stem_input_is_one_line(tmp_path, setting, fragment):
     result = run_cli("simulate", *model, "--set", setting, "-o", tmp_path / "x.npz")
     assert_one_line_error(result, fragment)
     assert not (tmp_path / "x.npz").exists()
+
+
+def test_sweep_critical_friction_on_coulomb_varies_its_coefficient(tmp_path):
+    out = tmp_path / "sweep"
+    result = run_cli("sweep", "--set", "stem.model=compliant", "--set", "friction.law=coulomb",
+                     "--param", "stem.damping_ratio=0.02,0.05", "--critical-friction", "--executor", "serial",
+                     "--quiet", "-o", out)
+    assert result.exit_code == 0, result.output
+    import csv
+    rows = list(csv.DictReader((out / "summary.csv").open()))
+    assert [r["friction_key"] for r in rows] == ["friction.dynamic"] * 2
+    assert [r["onset_mechanism"] for r in rows] == ["mode coupling"] * 2
+    assert float(rows[1]["critical_friction"]) > float(rows[0]["critical_friction"])
+    assert "critical friction.dynamic" in result.stdout

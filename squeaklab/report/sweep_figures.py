@@ -207,9 +207,11 @@ def critical_friction_figure(critical_rows: list[dict], keys: list[str]):
                         rotation=90, fontsize=7, ha="center")
     ax.axhspan(0.29, 0.39, color="tab:orange", alpha=0.15, label="Fan et al. 2013: onset 0.29–0.39")
     ax.set_xlabel(label)
-    ax.set_ylabel("critical static friction μ_s")
+    searched = next((r.get("friction_key") for r in critical_rows if r.get("friction_key")), "friction.static")
+    coefficient = "static friction μ_s" if searched == "friction.static" else "Coulomb friction μ (friction.dynamic)"
+    ax.set_ylabel(f"critical {coefficient}")
     ax.set_ylim(bottom=0)
-    ax.set_title("Static friction at which squeaking starts, per design")
+    ax.set_title(f"{coefficient[0].upper()}{coefficient[1:]} at which squeaking starts, per design")
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     fig.subplots_adjust(left=0.1, right=0.62, bottom=0.11, top=0.92)
     return fig
