@@ -6,7 +6,8 @@
    scipy's solve_ivp RK45 with the plain-Python right-hand side of ``reference_model``:
    microseconds per accepted step and their ratio (target >= 150x);
 2. the full default cycle: wall time (target <= 6 s after compile), accepted and rejected
-   steps, peak resident memory (fresh process);
+   steps, peak resident memory (fresh process); and the same cycle with the default
+   compliant stem (``stem.model = "compliant"``; target <= 1.5x the rigid cycle);
 3. cold compile (empty numba cache) and cached start (import + load + a 1 ms run;
    target <= 1 s), each in a fresh process.
 """
@@ -47,8 +48,8 @@ print(json.dumps({"in_process_s": time.perf_counter() - t0}))
 
 FULL_RUN = """
 import json, resource, squeaklab
-squeaklab.simulate(duration_s=0.001)          # load the compiled core first
-run = squeaklab.simulate()
+squeaklab.simulate(duration_s=0.001, overrides=OVERRIDES)          # load the compiled core first
+run = squeaklab.simulate(overrides=OVERRIDES)
 md = run.metadata
 print(json.dumps({"wall_s": md["wall_time_s"], "accepted": md["accepted_steps"],
                   "rejected": md["rejected_steps"],
@@ -104,7 +105,8 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as cache:
         cold = _fresh_process(TINY_RUN, cache)
         warm = _fresh_process(TINY_RUN, cache)
-        full = _fresh_process(FULL_RUN, cache)
+        full = _fresh_process(FULL_RUN.replace("OVERRIDES", "[]"), cache)
+        stem = _fresh_process(FULL_RUN.replace("OVERRIDES", repr(["stem.model=compliant"])), cache)
     print(f"cold compile (empty cache): {cold['in_process_s']:.2f} s in process, "
           f"{cold['process_wall_s']:.2f} s whole process")
     print(f"cached start              : {warm['in_process_s']:.2f} s in process (import + load + "
@@ -113,6 +115,9 @@ def main() -> None:
           f"{full['accepted']:,} accepted, {full['rejected']:,} rejected steps, "
           f"{1e6 * full['wall_s'] / full['accepted']:.3f} us/accepted step, "
           f"peak RSS {full['peak_rss_MiB']:.0f} MiB")
+    print(f"  with a compliant stem   : {stem['wall_s']:.2f} s ({stem['wall_s'] / full['wall_s']:.2f}x the rigid "
+          f"cycle; target <= 1.5x), {stem['accepted']:,} accepted, {stem['rejected']:,} rejected steps, "
+          f"{1e6 * stem['wall_s'] / stem['accepted']:.3f} us/accepted step, peak RSS {stem['peak_rss_MiB']:.0f} MiB")
     stance_window(args.skip_scipy)
 
 
