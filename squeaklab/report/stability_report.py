@@ -304,7 +304,8 @@ def stability_report(config=None, *, overrides=None, out, points: int = DEFAULT_
 
     cfg = resolve_config(config, overrides)
     gait = gait_from_config(cfg.gait)
-    instants = [argument("modes_at", t, low=0.0, high=gait.period_s, unit="s") for t in modes_at_s or ()]
+    # the gait is periodic: an instant past the cycle is that instant of the next one
+    instants = [argument("modes_at", t, low=0.0, high=1e6, unit="s") % gait.period_s for t in modes_at_s or ()]
     files.check_output(out, overwrite=overwrite, folder=True,
                        inputs=[p for p in (config if isinstance(config, (str, Path)) else None,
                                            run_path) if p is not None])
