@@ -3,11 +3,8 @@ non-zero exit, damaged files are refused, writes are atomic, inputs are never re
 import io
 import json
 import os
-import resource
 import subprocess
 import sys
-import threading
-import wave
 from pathlib import Path
 
 import numpy as np

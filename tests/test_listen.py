@@ -6,7 +6,7 @@ import pytest
 import soundfile
 from scipy.signal.windows import kaiser
 
-from clirun import assert_one_line_error, run_cli
+from clirun import run_cli
 from squeaklab.analysis.compare import F0Set, compare, overlap
 from squeaklab.report.compare_report import sentences
 from squeaklab.sound.listening import listening_signal, read_back_m_s2, write_wav
