@@ -15,10 +15,9 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 
 from . import layout as L
-from .jit import kernel
+from .jit import inline_kernel, kernel
 from .model import friction_coefficient, friction_slope, hysteresis_factor
 
 EQUILIBRIUM_ITERATIONS = 400
@@ -131,57 +130,86 @@ def jacobian(y, load, omega, impact_velocity, model, stem, jac):
                 jac[L.Y_STEM_VELOCITY + i, L.Y_STEM_POSITION + j] = -k / ms
                 jac[L.Y_STEM_VELOCITY + i, L.Y_STEM_VELOCITY + j] = -c / ms
 
-    p = y[:3]
-    v = y[3:6]
-    r = math.sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2])
+    _add_contact_jacobian(y, omega, impact_velocity, model, jac)
+
+
+@inline_kernel
+def _delta(i, j):
+    return 1.0 if i == j else 0.0
+
+
+@inline_kernel
+def _cross_matrix(w, k, l):
+    """Entry (k, l) of [w]x, the matrix of w x ."""
+    if k == l:
+        return 0.0
+    if k == 0:
+        return -w[2] if l == 1 else w[1]
+    if k == 1:
+        return w[2] if l == 0 else -w[0]
+    return -w[1] if l == 0 else w[0]
+
+
+@kernel
+def _add_contact_jacobian(y, omega, impact_velocity, model, jac):
+    """Add the contact's derivative (normal force and friction, divided by m_h) to the head's
+    acceleration rows of ``jac``. Scalar loops only: the integrator calls this every step, so
+    it allocates nothing (3x3 blocks are computed entry by entry)."""
+    r = math.sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2])
     delta = r - model[L.CLEARANCE_M]
     if r == 0.0 or delta <= 0.0:
         return
-    n = p / r
+    n = (y[0] / r, y[1] / r, y[2] / r)
+    v = (y[3], y[4], y[5])
+    w = (omega[0], omega[1], omega[2])
     s_n = v[0] * n[0] + v[1] * n[1] + v[2] * n[2]
     k = model[L.STIFFNESS_N_M15]
     hyst = hysteresis_factor(model)
     fn = k * delta ** 1.5 * (1.0 + hyst * s_n / impact_velocity)
     if fn <= 0.0:
         return
-
-    proj = np.eye(3) - np.outer(n, n)           # P
-    dn_dp = proj / r                             # dn/dp
+    m = model[L.MASS_KG]
+    rb = model[L.HEAD_RADIUS_M]
     dfn_ddelta = 1.5 * k * math.sqrt(delta) * (1.0 + hyst * s_n / impact_velocity)
     dfn_dsn = k * delta ** 1.5 * hyst / impact_velocity
-    dsn_dp = dn_dp @ v                           # (v^T dn/dp)^T; dn/dp is symmetric
-    dfn_dp = dfn_ddelta * n + dfn_dsn * dsn_dp
-    dfn_dv = dfn_dsn * n
-
-    # normal force on the head: -F_n n
-    dnormal_dp = -(np.outer(n, dfn_dp) + fn * dn_dp)
-    dnormal_dv = -np.outer(n, dfn_dv)
-
-    # sliding velocity v_t = P v + R_b Omega x n
-    rb = model[L.HEAD_RADIUS_M]
-    cross = np.zeros((3, 3))                     # [Omega]x
-    cross[0, 1], cross[0, 2] = -omega[2], omega[1]
-    cross[1, 0], cross[1, 2] = omega[2], -omega[0]
-    cross[2, 0], cross[2, 1] = -omega[1], omega[0]
-    vt = proj @ v + rb * (cross @ n)
-    dvt_dp = -(np.outer(n, dsn_dp) + s_n * dn_dp) + rb * (cross @ dn_dp)
-    dvt_dv = proj
-
-    # friction -F_n G(v_t), G(w) = mu(|w|) w/|w|
+    # ds_n/dp = (dn/dp)^T v = P v / r, with dn/dp = P / r and P = I - n n^T
+    dsn_dp = ((v[0] - s_n * n[0]) / r, (v[1] - s_n * n[1]) / r, (v[2] - s_n * n[2]) / r)
+    dfn_dp = (dfn_ddelta * n[0] + dfn_dsn * dsn_dp[0], dfn_ddelta * n[1] + dfn_dsn * dsn_dp[1],
+              dfn_ddelta * n[2] + dfn_dsn * dsn_dp[2])
+    # sliding velocity v_t = P v + R_b Omega x n, and friction -F_n G(v_t), G(w) = mu(|w|) w/|w|
+    vt = (v[0] - s_n * n[0] + rb * (w[1] * n[2] - w[2] * n[1]),
+          v[1] - s_n * n[1] + rb * (w[2] * n[0] - w[0] * n[2]),
+          v[2] - s_n * n[2] + rb * (w[0] * n[1] - w[1] * n[0]))
     speed = math.sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2])
     if speed > 0.0:
-        u = vt / speed
+        u = (vt[0] / speed, vt[1] / speed, vt[2] / speed)
         mu = friction_coefficient(speed, model)
-        slope = friction_slope(speed, model)
-        g = mu * u
-        dg_dw = (mu / speed) * (np.eye(3) - np.outer(u, u)) + slope * np.outer(u, u)
-    else:   # the limit of the above: an isotropic slope mu'(0) of the parabolic rise
-        g = np.zeros(3)
-        dg_dw = friction_slope(0.0, model) * np.eye(3)
-    dfric_dp = -(np.outer(g, dfn_dp) + fn * (dg_dw @ dvt_dp))
-    dfric_dv = -(np.outer(g, dfn_dv) + fn * (dg_dw @ dvt_dv))
-
+        across = mu / speed
+        along = friction_slope(speed, model)
+    else:   # the limit: an isotropic slope mu'(0) of the parabolic rise
+        u = (0.0, 0.0, 0.0)
+        mu = 0.0
+        across = friction_slope(0.0, model)
+        along = across
     for i in range(3):
+        g_i = mu * u[i]
         for j in range(3):
-            jac[3 + i, j] += (dnormal_dp[i, j] + dfric_dp[i, j]) / m
-            jac[3 + i, 3 + j] += (dnormal_dv[i, j] + dfric_dv[i, j]) / m
+            p_ij = _delta(i, j) - n[i] * n[j]
+            d_normal_dp = -(n[i] * dfn_dp[j] + fn * p_ij / r)
+            d_normal_dv = -n[i] * dfn_dsn * n[j]
+            # dG/dw (i, l) times dv_t/dp (l, j) and dv_t/dv (l, j) = P (l, j)
+            slide_p = 0.0
+            slide_v = 0.0
+            for l in range(3):
+                dg = across * (_delta(i, l) - u[i] * u[l]) + along * u[i] * u[l]
+                p_lj = _delta(l, j) - n[l] * n[j]
+                rotation = 0.0
+                for q in range(3):
+                    rotation += _cross_matrix(w, l, q) * (_delta(q, j) - n[q] * n[j])
+                dvt_dp = -(n[l] * dsn_dp[j] + s_n * p_lj / r) + rb * rotation / r
+                slide_p += dg * dvt_dp
+                slide_v += dg * p_lj
+            d_friction_dp = -(g_i * dfn_dp[j] + fn * slide_p)
+            d_friction_dv = -(g_i * dfn_dsn * n[j] + fn * slide_v)
+            jac[3 + i, j] += (d_normal_dp + d_friction_dp) / m
+            jac[3 + i, 3 + j] += (d_normal_dv + d_friction_dv) / m
