@@ -77,7 +77,9 @@ COUNT_NEXT_SAMPLE = 2
 COUNT_STATUS = 3
 COUNT_MAX_STEPS = 4
 COUNT_CONTACT_ONSETS = 5
-N_COUNTERS = 6
+COUNT_JACOBIANS = 6          # Jacobian evaluations (the Rosenbrock method)
+COUNT_FACTORISATIONS = 7     # LU factorisations of I - gamma h J (the Rosenbrock method)
+N_COUNTERS = 8
 
 STATUS_RUNNING = 0
 STATUS_DONE = 1

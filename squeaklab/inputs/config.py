@@ -87,6 +87,7 @@ CONTACT_MODELS = tuple(CONTACT_CODES)
 FRICTION_LAWS = tuple(FRICTION_CODES)
 GAIT_PRESETS = ("iso14242-1", "walking")
 STEM_MODELS = ("rigid", "compliant")
+SOLVER_METHODS = ("rkf45", "rosenbrock")
 
 SCHEMA: tuple[Field, ...] = (
     # [implant]
@@ -169,7 +170,11 @@ SCHEMA: tuple[Field, ...] = (
        "rates (Askari et al. 2014: the angle rates as components)", ("cardan", "rates")),
     _f("gait", "gravity_m_s2", 9.81, "gravity along -z of the pelvis frame", 0.0, 100.0, "m/s2"),
     # [solver]
-    _f("solver", "rtol", 1e-6, "relative error tolerance of RKF45", 1e-12, 1e-2),
+    _s("solver", "method", "rkf45",
+       "rkf45: explicit Runge-Kutta-Fehlberg 4(5), the reference; rosenbrock: the linearly implicit, "
+       "L-stable ROS34PW2 (order 3), whose step is not bound by the stiffness of sticking contact",
+       SOLVER_METHODS),
+    _f("solver", "rtol", 1e-6, "relative error tolerance", 1e-12, 1e-2),
     _f("solver", "atol_position_m", 1e-10, "absolute tolerance on head position", 1e-16, 1e-6, "m"),
     _f("solver", "atol_velocity_m_s", 1e-6, "absolute tolerance on head velocity", 1e-12, 0.1,
        "m/s"),

@@ -163,6 +163,12 @@ def _solver_settings(cfg: Config, t_end: float) -> np.ndarray:
     settings[L.SET_ATOL_POSITION] = solver.atol_position_m
     settings[L.SET_ATOL_VELOCITY] = solver.atol_velocity_m_s
     settings[L.SET_MAX_STEP_S] = solver.max_step_s
+    if solver.method == "rosenbrock":
+        # An implicit step may be far longer than the explicit one. Over a step longer than the
+        # sample interval the cubic interpolant carries the stiff friction's sensitivity in
+        # stick (2 c_f F_n / v0, ~6e6 N per m/s) into the samples as broadband noise (30-100 kHz
+        # content 6x RKF45's, measured); at most one sample interval per step, it does not.
+        settings[L.SET_MAX_STEP_S] = min(solver.max_step_s, 1.0 / solver.sample_rate_Hz)
     settings[L.SET_MIN_STEP_S] = max(1e-15, 64 * sys.float_info.epsilon * t_end)
     return settings
 
@@ -180,7 +186,7 @@ class _Integration:
 
 def _integrate(setup: Setup, start: _Start, n_out: int, progress: ProgressCallback | None) -> _Integration:
     """Drive the compiled integrator over the run in PROGRESS_WINDOWS windows."""
-    from ..core import integrate
+    from ..core import integrate, integrate_rosenbrock
 
     cfg = setup.config
     fs = cfg.solver.sample_rate_Hz
@@ -202,8 +208,9 @@ def _integrate(setup: Setup, start: _Start, n_out: int, progress: ProgressCallba
     wall_start = time.perf_counter()
     # progress checkpoints; a zero-length run makes one call that writes sample 0
     checkpoints = np.linspace(t0, t_end, PROGRESS_WINDOWS + 1)[1:] if t_end > t0 else [t0]
+    step = integrate_rosenbrock if cfg.solver.method == "rosenbrock" else integrate
     for t_stop in checkpoints:
-        integrate(state, counters, onsets, t_stop, t_end, setup.model, setup.stem, table, knots_per_s, settings,
+        step(state, counters, onsets, t_stop, t_end, setup.model, setup.stem, table, knots_per_s, settings,
                   out, t0, fs)
         if progress is not None:
             progress(float(state[L.STATE_T]) - t0, t_end - t0, int(counters[L.COUNT_ACCEPTED]))
@@ -276,8 +283,11 @@ def _metadata(setup: Setup, start: _Start, n_out: int, run: _Integration, failur
         "initial_velocity_m_s": list(map(float, start.velocity_m_s)),
         "impact_velocity_m_s": _onset_record(start, run, cfg.contact.impact_velocity_floor_m_s),
         "contact_onsets": int(run.counters[L.COUNT_CONTACT_ONSETS]),
+        "solver_method": cfg.solver.method,
         "accepted_steps": int(run.counters[L.COUNT_ACCEPTED]),
         "rejected_steps": int(run.counters[L.COUNT_REJECTED]),
+        "jacobian_evaluations": int(run.counters[L.COUNT_JACOBIANS]),
+        "lu_factorisations": int(run.counters[L.COUNT_FACTORISATIONS]),
         "wall_time_s": run.wall_s,
         "complete": failure is None,
         "status": L.STATUS_NAMES[int(run.counters[L.COUNT_STATUS])],

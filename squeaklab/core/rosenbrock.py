@@ -1,0 +1,305 @@
+"""A linearly implicit (Rosenbrock) integrator for the same model, compiled: ROS34PW2.
+
+Why: while the contact sticks (|v_t| < v0) the friction force rises with a slope of about
+2 mu F_n / v0, an eigenvalue of the order of -1e8 1/s, and an explicit method must keep
+h |lambda| below about 3 however smooth the motion is. An L-stable linearly implicit method
+has no such bound; its step is set by accuracy alone.
+
+The method is ROS34PW2 of Rang & Angermann (2005): four stages, order 3 with an embedded
+order-2 solution for the error estimate, L-stable and stiffly accurate. In the form of Hairer &
+Wanner (1996, IV.7), with J = df/dy and f_t = df/dt at (t_n, y_n) and gamma_i the row sums of
+Gamma:
+
+    (I - gamma h J) k_i = h f(t_n + alpha_i h, y_n + sum_j a_ij k_j)
+                          + gamma_i h^2 f_t + h J sum_{j<i} gamma_ij k_j
+    y_{n+1} = y_n + sum_i b_i k_i,   error = sum_i (b_i - bhat_i) k_i
+
+J is the exact analytic Jacobian of ``core.linear.jacobian`` (6x6, or 12x12 with a compliant
+stem) under the load and angular velocity at t_n; f_t is a forward difference in t alone (the
+gait forcing is the only explicit time dependence, smooth on the scale of milliseconds). One
+LU factorisation of I - gamma h J per attempted step (partial pivoting, in place); a rejected
+step keeps J and f_t (same t_n, y_n) and refactorises only. Dense output, contact-onset
+location, sampling and the failure statuses are those of ``core.rkf45`` (the cubic Hermite
+interpolant is third order, the method's own).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import layout as L
+from .forcing import eval_forcing
+from .jit import inline_kernel, kernel
+from .linear import jacobian
+from .model import evaluate, state_size, write_sample
+from .rkf45 import (MAX_FACTOR, MIN_FACTOR, ONSET_OVERSHOOT_M, OVERSHOOT_NORM, SAFETY,
+                    _derivative, _error_norm, _error_norm_with_stem, _onset_fraction, _penetration,
+                    _start_contact, _step_length, _write_samples)
+
+# Rang & Angermann (2005), ROS34PW2.
+ROS_GAMMA = 4.3586652150845900e-01
+ROS_A = np.array([
+    [0.0, 0.0, 0.0, 0.0],
+    [8.7173304301691801e-01, 0.0, 0.0, 0.0],
+    [8.4457060015369423e-01, -1.1299064236484185e-01, 0.0, 0.0],
+    [0.0, 0.0, 1.0, 0.0],
+])
+ROS_G = np.array([                  # Gamma below its diagonal (the diagonal is ROS_GAMMA)
+    [0.0, 0.0, 0.0, 0.0],
+    [-8.7173304301691801e-01, 0.0, 0.0, 0.0],
+    [-9.0338057013044082e-01, 5.4180672388095326e-02, 0.0, 0.0],
+    [2.4212380706095346e-01, -1.2232505839045147e+00, 5.4526025533510214e-01, 0.0],
+])
+ROS_B = np.array([2.4212380706095346e-01, -1.2232505839045147e+00, 1.5452602553351020e+00,
+                  4.3586652150845900e-01])
+ROS_BHAT = np.array([3.7810903145819369e-01, -9.6042292212423178e-02, 5.0e-01, 2.1793326075422950e-01])
+ROS_E = ROS_B - ROS_BHAT
+ROS_C = ROS_A.sum(axis=1)                      # alpha_i
+ROS_GAMMA_SUM = ROS_G.sum(axis=1) + ROS_GAMMA  # gamma_i
+ROS_STAGES = 4
+ROS_ERROR_EXPONENT = -1.0 / 3.0    # the embedded solution is of order 2: error ~ h^3
+TIME_DIFFERENCE_S = 1e-9           # forward difference of f in t (the forcing varies over ms)
+
+
+@inline_kernel
+def _lu_factor(a, piv, n):
+    """LU factorisation with partial pivoting of a[:n, :n], in place; returns False when a
+    pivot is zero (singular)."""
+    for col in range(n):
+        best = col
+        size = abs(a[col, col])
+        for row in range(col + 1, n):
+            if abs(a[row, col]) > size:
+                best = row
+                size = abs(a[row, col])
+        piv[col] = best
+        if size == 0.0:
+            return False
+        if best != col:
+            for j in range(n):
+                a[col, j], a[best, j] = a[best, j], a[col, j]
+        inv = 1.0 / a[col, col]
+        for row in range(col + 1, n):
+            a[row, col] *= inv
+            factor = a[row, col]
+            if factor != 0.0:
+                for j in range(col + 1, n):
+                    a[row, j] -= factor * a[col, j]
+    return True
+
+
+@inline_kernel
+def _lu_solve(a, piv, b, n):
+    """Solve with the factors of ``_lu_factor``, b overwritten by the solution."""
+    for i in range(n):
+        p = piv[i]
+        if p != i:
+            b[i], b[p] = b[p], b[i]
+    for i in range(n):
+        acc = b[i]
+        for j in range(i):
+            acc -= a[i, j] * b[j]
+        b[i] = acc
+    for i in range(n - 1, -1, -1):
+        acc = b[i]
+        for j in range(i + 1, n):
+            acc -= a[i, j] * b[j]
+        b[i] = acc / a[i, i]
+
+
+@kernel
+def linearise(t, y, f0, impact_velocity, model, stem, table, knots_per_s, jac, ft, ev, forcing, y_work):
+    """J = df/dy (exact) and f_t = df/dt (forward difference) at (t, y); f0 = f(t, y)."""
+    eval_forcing(t, table, knots_per_s, forcing, 0)
+    jacobian(y, forcing[0:3], forcing[3:6], impact_velocity, model, stem, jac)
+    evaluate(t + TIME_DIFFERENCE_S, y, impact_velocity, model, stem, table, knots_per_s, ev)
+    _derivative(y, ev, stem, y_work)
+    n = y.shape[0]
+    for i in range(n):
+        ft[i] = (y_work[i] - f0[i]) / TIME_DIFFERENCE_S
+
+
+@kernel
+def ros_step(t, y, h, f0, k, y_new, y_stage, err, ev, impact_velocity, model, stem, table, knots_per_s,
+             jac, ft, lu, piv, rhs, track_penetration):
+    """One ROS34PW2 step from (t, y) with f0 = f(t, y) and ``jac``, ``ft`` of ``linearise``.
+
+    Writes the third-order solution into ``y_new`` and the error estimate into ``err``; returns
+    the deepest stage penetration when ``track_penetration`` (else -inf), or +inf when
+    I - gamma h J is singular (the caller rejects the step)."""
+    n = y.shape[0]
+    for i in range(n):
+        for j in range(n):
+            lu[i, j] = -ROS_GAMMA * h * jac[i, j]
+        lu[i, i] += 1.0
+    if not _lu_factor(lu, piv, n):
+        return math.inf
+    deepest = -math.inf
+    for s in range(ROS_STAGES):
+        if s == 0:
+            for i in range(n):
+                y_stage[i] = f0[i]          # stage 1 sits at (t, y): f is known
+        else:
+            for i in range(n):
+                acc = 0.0
+                for j in range(s):
+                    acc += ROS_A[s, j] * k[j, i]
+                y_stage[i] = y[i] + acc
+            if track_penetration:
+                deepest = max(deepest, _penetration(y_stage, model[L.CLEARANCE_M]))
+            evaluate(t + ROS_C[s] * h, y_stage, impact_velocity, model, stem, table, knots_per_s, ev)
+            _derivative(y_stage, ev, stem, rhs)
+            for i in range(n):
+                y_stage[i] = rhs[i]
+        # rhs = h f(stage) + gamma_i h^2 f_t + h J (sum_{j<s} gamma_sj k_j)
+        for i in range(n):
+            acc = 0.0
+            for j in range(s):
+                acc += ROS_G[s, j] * k[j, i]
+            rhs[i] = acc                    # reuse rhs as the combination of earlier stages
+        for i in range(n):
+            coupling = 0.0
+            for j in range(n):
+                coupling += jac[i, j] * rhs[j]
+            k[s, i] = h * y_stage[i] + ROS_GAMMA_SUM[s] * h * h * ft[i] + h * coupling
+        _lu_solve(lu, piv, k[s], n)
+    for i in range(n):
+        acc = 0.0
+        e = 0.0
+        for s in range(ROS_STAGES):
+            acc += ROS_B[s] * k[s, i]
+            e += ROS_E[s] * k[s, i]
+        y_new[i] = y[i] + acc
+        err[i] = e
+    return deepest
+
+
+@inline_kernel
+def _shrunk(h, norm):
+    if math.isfinite(norm):
+        return h * max(MIN_FACTOR, SAFETY * norm ** ROS_ERROR_EXPONENT)
+    return h * MIN_FACTOR
+
+
+@inline_kernel
+def _grown(h, norm, previous_rejected):
+    factor = MAX_FACTOR if norm == 0.0 else min(MAX_FACTOR, SAFETY * norm ** ROS_ERROR_EXPONENT)
+    if previous_rejected:
+        factor = min(1.0, factor)
+    return h * factor
+
+
+@kernel
+def integrate_rosenbrock(state, counters, onsets, t_stop, t_end, model, stem, table, knots_per_s, settings,
+                         out, t_first_sample, sample_rate_hz):
+    """``rkf45.integrate`` with the ROS34PW2 step: the same arguments, state, counters
+    (plus COUNT_JACOBIANS and COUNT_FACTORISATIONS), onset log, statuses and samples."""
+    n = state_size(stem)
+    y = np.empty(n)
+    y_new = np.empty(n)
+    y_stage = np.empty(n)
+    err = np.empty(n)
+    k = np.empty((ROS_STAGES, n))
+    f0 = np.empty(n)
+    f_new = np.empty(n)
+    rhs = np.empty(n)
+    ft = np.empty(n)
+    jac = np.empty((n, n))
+    lu = np.empty((n, n))
+    piv = np.empty(n, dtype=np.int64)
+    forcing = np.empty(L.N_FORCING)
+    ev = np.empty(L.N_EV)
+
+    t = state[L.STATE_T]
+    for i in range(n):
+        y[i] = state[L.STATE_Y + i]
+    h = state[L.STATE_H]
+    impact_velocity = state[L.STATE_IMPACT_VELOCITY]
+    clearance = model[L.CLEARANCE_M]
+    max_step = settings[L.SET_MAX_STEP_S]
+    min_step = settings[L.SET_MIN_STEP_S]
+
+    if counters[L.COUNT_NEXT_SAMPLE] == 0 and out.shape[0] > 0:   # the initial state is sample 0
+        write_sample(t, y, impact_velocity, model, stem, table, knots_per_s, out[0])
+        counters[L.COUNT_NEXT_SAMPLE] = 1
+    evaluate(t, y, impact_velocity, model, stem, table, knots_per_s, ev)
+    _derivative(y, ev, stem, f0)
+    previous_rejected = False
+    linearised = False
+    status = L.STATUS_RUNNING
+
+    while t < t_stop and t < t_end:
+        if counters[L.COUNT_ACCEPTED] >= counters[L.COUNT_MAX_STEPS]:
+            status = L.STATUS_STEP_BUDGET
+            break
+        if not linearised:
+            linearise(t, y, f0, impact_velocity, model, stem, table, knots_per_s, jac, ft, ev, forcing, f_new)
+            counters[L.COUNT_JACOBIANS] += 1
+            linearised = True
+        h, last = _step_length(t, h, t_end, max_step)
+        free_flight = _penetration(y, clearance) <= 0.0
+        deepest = ros_step(t, y, h, f0, k, y_new, y_stage, err, ev, impact_velocity, model, stem, table,
+                           knots_per_s, jac, ft, lu, piv, rhs, free_flight)
+        counters[L.COUNT_FACTORISATIONS] += 1
+        norm = _error_norm(y, y_new, err, settings)
+        if stem is not None:
+            norm = _error_norm_with_stem(norm, y, y_new, err, settings)
+        if deepest == math.inf:
+            norm = math.inf
+        elif free_flight and deepest > ONSET_OVERSHOOT_M and norm <= 1.0:
+            norm = OVERSHOOT_NORM   # reached too deep into the cup: retry shorter
+        if not (norm <= 1.0):
+            counters[L.COUNT_REJECTED] += 1
+            h = _shrunk(h, norm)
+            previous_rejected = True
+            if h < min_step:
+                status = L.STATUS_NON_FINITE if not math.isfinite(norm) else L.STATUS_STEP_UNDERFLOW
+                break
+            continue
+
+        t_new = t_end if last else t + h
+        evaluate(t_new, y_new, impact_velocity, model, stem, table, knots_per_s, ev)
+        _derivative(y_new, ev, stem, f_new)
+        h_step = t_new - t
+        onset = free_flight and _penetration(y_new, clearance) > 0.0
+        if onset:
+            # as in rkf45.integrate: locate the onset on the interpolant, redo the free-flight
+            # part of the step up to it (the same J and f_t: still (t, y))
+            h_step *= _onset_fraction(h_step, y, f0, y_new, f_new, clearance, y_stage)
+            ros_step(t, y, h_step, f0, k, y_new, y_stage, err, ev, impact_velocity, model, stem, table,
+                     knots_per_s, jac, ft, lu, piv, rhs, False)
+            counters[L.COUNT_FACTORISATIONS] += 1
+            t_new = t + h_step
+            evaluate(t_new, y_new, impact_velocity, model, stem, table, knots_per_s, ev)
+            _derivative(y_new, ev, stem, f_new)
+            last = False
+            onset = _penetration(y_new, clearance) > 0.0
+
+        if t_first_sample + counters[L.COUNT_NEXT_SAMPLE] / sample_rate_hz <= t_new:
+            k[0, :] = f0            # _write_samples reads f(t, y) from k[0]
+            _write_samples(t, t_new, h_step, y, k, y_new, f_new, impact_velocity, model, stem, table,
+                           knots_per_s, counters, out, t_first_sample, sample_rate_hz, y_stage)
+        counters[L.COUNT_ACCEPTED] += 1
+        t = t_end if last else t_new
+        for i in range(n):
+            y[i] = y_new[i]
+            f0[i] = f_new[i]
+        linearised = False
+        if not last:
+            h = _grown(h, norm, previous_rejected)
+        if onset:
+            impact_velocity, h_contact = _start_contact(t, y, model, counters, onsets)
+            evaluate(t, y, impact_velocity, model, stem, table, knots_per_s, ev)
+            _derivative(y, ev, stem, f0)
+            h = min(h, h_contact)
+        previous_rejected = False
+
+    if status == L.STATUS_RUNNING and t >= t_end:
+        status = L.STATUS_DONE
+    state[L.STATE_T] = t
+    for i in range(n):
+        state[L.STATE_Y + i] = y[i]
+    state[L.STATE_H] = h
+    state[L.STATE_IMPACT_VELOCITY] = impact_velocity
+    counters[L.COUNT_STATUS] = status
