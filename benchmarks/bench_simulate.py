@@ -8,6 +8,9 @@
 2. the full default cycle: wall time (target <= 6 s after compile), accepted and rejected
    steps, peak resident memory (fresh process); and the same cycle with the default
    compliant stem (``stem.model = "compliant"``; target <= 1.5x the rigid cycle);
+   RKF45 against Rosenbrock (``solver.method``) in the same run, on the default cycle
+   (target >= 5x) and at friction 0.3/0.2 (target >= 8x): wall time, accepted steps,
+   Jacobian evaluations;
 3. cold compile (empty numba cache) and cached start (import + load + a 1 ms run;
    target <= 1 s), each in a fresh process.
 """
@@ -52,7 +55,7 @@ squeaklab.simulate(duration_s=0.001, overrides=OVERRIDES)          # load the co
 run = squeaklab.simulate(overrides=OVERRIDES)
 md = run.metadata
 print(json.dumps({"wall_s": md["wall_time_s"], "accepted": md["accepted_steps"],
-                  "rejected": md["rejected_steps"],
+                  "rejected": md["rejected_steps"], "jacobians": md["jacobian_evaluations"],
                   "peak_rss_MiB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
 """
 
@@ -107,6 +110,12 @@ def main() -> None:
         warm = _fresh_process(TINY_RUN, cache)
         full = _fresh_process(FULL_RUN.replace("OVERRIDES", "[]"), cache)
         stem = _fresh_process(FULL_RUN.replace("OVERRIDES", repr(["stem.model=compliant"])), cache)
+        methods = {}
+        for friction in ([], ["friction.static=0.3", "friction.dynamic=0.2"]):
+            for method in ("rkf45", "rosenbrock"):
+                overrides = friction + [f"solver.method={method}"]
+                methods[(bool(friction), method)] = _fresh_process(FULL_RUN.replace("OVERRIDES", repr(overrides)),
+                                                                   cache)
     print(f"cold compile (empty cache): {cold['in_process_s']:.2f} s in process, "
           f"{cold['process_wall_s']:.2f} s whole process")
     print(f"cached start              : {warm['in_process_s']:.2f} s in process (import + load + "
@@ -118,6 +127,12 @@ def main() -> None:
     print(f"  with a compliant stem   : {stem['wall_s']:.2f} s ({stem['wall_s'] / full['wall_s']:.2f}x the rigid "
           f"cycle; target <= 1.5x), {stem['accepted']:,} accepted, {stem['rejected']:,} rejected steps, "
           f"{1e6 * stem['wall_s'] / stem['accepted']:.3f} us/accepted step, peak RSS {stem['peak_rss_MiB']:.0f} MiB")
+    for high, label, target in ((False, "default cycle", 5), (True, "friction 0.3/0.2", 8)):
+        explicit, implicit = methods[(high, "rkf45")], methods[(high, "rosenbrock")]
+        print(f"{label:26s}: rkf45 {explicit['wall_s']:.2f} s, {explicit['accepted']:,} accepted; rosenbrock "
+              f"{implicit['wall_s']:.2f} s, {implicit['accepted']:,} accepted, {implicit['jacobians']:,} Jacobians, "
+              f"{1e6 * implicit['wall_s'] / implicit['accepted']:.2f} us/step; "
+              f"{explicit['wall_s'] / implicit['wall_s']:.1f}x faster (target >= {target}x)")
     stance_window(args.skip_scipy)
 
 

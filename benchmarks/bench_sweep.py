@@ -10,7 +10,9 @@ differs by about 2x, so the balance of the pool is exercised), each a gait cycle
 - overhead beyond the simulation (target <= 5 %): the sweep's wall time times its workers,
   less the simulations' own time, over the simulations' time; split into the per-case
   analysis (squeak summary and design numbers) and everything else (start-up, scheduling,
-  case files).
+  case files);
+- the same 16 cases on 2 workers with ``solver.method = "rosenbrock"``, and its speed-up over
+  RKF45.
 """
 from __future__ import annotations
 
@@ -24,7 +26,8 @@ import tempfile
 CODE = """
 import json, sys, time
 from squeaklab.sweep import build_spec, run_sweep
-spec = build_spec(overrides=["gait.period_s={period}"], params=["friction.static=0.1:0.4:{cases}"])
+spec = build_spec(overrides=["gait.period_s={period}", "solver.method={method}"],
+                  params=["friction.static=0.1:0.4:{cases}"])
 start = time.perf_counter()
 outcome = run_sweep(spec, sys.argv[1], executor="{executor}", workers={workers})
 wall = time.perf_counter() - start
@@ -34,9 +37,9 @@ print(json.dumps({{"wall_s": wall, "simulation_s": sum(r["simulate_wall_s"] for 
 """
 
 
-def measure(executor: str, workers: int, cases: int, period: float) -> dict:
+def measure(executor: str, workers: int, cases: int, period: float, method: str = "rkf45") -> dict:
     with tempfile.TemporaryDirectory() as folder:
-        code = CODE.format(period=period, cases=cases, executor=executor, workers=workers)
+        code = CODE.format(period=period, cases=cases, executor=executor, workers=workers, method=method)
         out = subprocess.run([sys.executable, "-c", code, os.path.join(folder, "sweep")], check=True,
                              capture_output=True, text=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
@@ -48,6 +51,7 @@ def main() -> None:
     parser.add_argument("--period", type=float, default=0.25)
     args = parser.parse_args()
     measure("serial", 1, 2, args.period)          # the compile cache exists before timing
+    measure("serial", 1, 2, args.period, "rosenbrock")
     rows = {}
     for executor, workers in (("serial", 1), ("process", 2)):
         rows[executor] = m = measure(executor, workers, args.cases, args.period)
@@ -59,6 +63,10 @@ def main() -> None:
               f"{m['errors']} failed")
     speedup = rows["serial"]["wall_s"] / rows["process"]["wall_s"]
     print(f"speed-up of 2 process workers over serial: {speedup:.2f}x (target >= 1.8x on 2 cores)")
+    m = measure("process", 2, args.cases, args.period, "rosenbrock")
+    print(f"rosenbrock, 2 worker(s): {args.cases} cases in {m['wall_s']:.2f} s; simulations {m['simulation_s']:.2f} s "
+          f"({rows['process']['simulation_s'] / m['simulation_s']:.1f}x less than RKF45's); the sweep "
+          f"{rows['process']['wall_s'] / m['wall_s']:.2f}x faster; {m['errors']} failed")
 
 
 if __name__ == "__main__":

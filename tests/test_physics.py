@@ -26,8 +26,12 @@ def test_stiffness_and_mass_of_the_28mm_head():
     assert d["head_inertia_kg_m2"] == pytest.approx(0.4 * d["head_mass_kg"] * 0.014**2)
 
 
-def test_settled_penetration_under_constant_load_is_hertzian():
-    cfg = with_sections(HEAD_28MM, {"friction": {"law": "none"}})
+METHODS = pytest.mark.parametrize("method", ["rkf45", "rosenbrock"])
+
+
+@METHODS
+def test_settled_penetration_under_constant_load_is_hertzian(method):
+    cfg = with_sections(HEAD_28MM, {"friction": {"law": "none"}, "solver": {"method": method}})
     run = squeaklab.simulate(cfg, gait=Gait.steady((0.0, 0.0, 2000.0)), duration_s=0.02)
     d = run.metadata["derived"]
     net_load = 2000.0 - d["head_mass_kg"] * G     # gravity is part of the load it carries
@@ -39,11 +43,12 @@ def test_settled_penetration_under_constant_load_is_hertzian():
     assert run.metadata["impact_velocity_m_s"]["first_onset_m_s"] > 1.0
 
 
-def test_sliding_head_settles_at_the_friction_angle():
+@METHODS
+def test_sliding_head_settles_at_the_friction_angle(method):
     """Constant load, head turning at 2 rad/s about an axis normal to it, Coulomb mu: the
     contact normal leans atan(mu) from the load (the in-line oscillation about that angle
     is not damped by constant-magnitude friction, so we compare the time mean)."""
-    cfg = with_sections(HEAD_28MM, {"friction": {"law": "coulomb", "dynamic": 0.15}})
+    cfg = with_sections(HEAD_28MM, {"friction": {"law": "coulomb", "dynamic": 0.15}, "solver": {"method": method}})
     run = squeaklab.simulate(cfg, gait=Gait.steady((0.0, 0.0, 2000.0), (2.0, 0.0, 0.0)),
                              duration_s=0.05)
     mass = run.metadata["derived"]["head_mass_kg"]
@@ -54,8 +59,9 @@ def test_sliding_head_settles_at_the_friction_angle():
     assert math.degrees(math.atan(0.15)) == pytest.approx(8.53, abs=0.005)
 
 
-def test_small_tangential_oscillation_is_a_pendulum_of_length_c_plus_delta():
-    cfg = with_sections(HEAD_28MM, {"friction": {"law": "none"}})
+@METHODS
+def test_small_tangential_oscillation_is_a_pendulum_of_length_c_plus_delta(method):
+    cfg = with_sections(HEAD_28MM, {"friction": {"law": "none"}, "solver": {"method": method}})
     d = derived(cfg)
     mass, c = d["head_mass_kg"], 50e-6
     net = 2000.0 - mass * G

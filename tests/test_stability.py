@@ -143,14 +143,16 @@ def _growth_in_the_time_domain(cfg, amplitude_m=1e-11, top_m=1e-8):
     return rate, freq, measured_rate, measured_freq
 
 
+@pytest.mark.parametrize("method", ["rkf45", "rosenbrock"])
 @pytest.mark.parametrize("damping", [0.0, 500.0])
-def test_linear_growth_and_frequency_match_the_simulated_onset(damping):
+def test_linear_growth_and_frequency_match_the_simulated_onset(damping, method):
+    """Growth within 2 % (measured 0.3 % with either method), frequency within 2 %."""
     cfg = {**NO_GRAVITY, "support": {"damping_N_s_m": damping},
-           "solver": {"rtol": 1e-10, "atol_position_m": 1e-16, "atol_velocity_m_s": 1e-12}}
+           "solver": {"rtol": 1e-10, "atol_position_m": 1e-16, "atol_velocity_m_s": 1e-12, "method": method}}
     rate, freq, measured_rate, measured_freq = _growth_in_the_time_domain(cfg)
     assert rate > 0
     assert measured_freq == pytest.approx(freq, rel=0.02)
-    assert measured_rate == pytest.approx(rate, rel=0.10)
+    assert measured_rate == pytest.approx(rate, rel=0.02)
 
 
 def test_support_damping_gives_the_seed_model_an_onset():
