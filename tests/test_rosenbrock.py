@@ -163,3 +163,19 @@ def test_a_sweep_can_sweep_the_method(tmp_path):
     rows = {row["solver.method"]: row for row in outcome.rows}
     assert set(rows) == {"rkf45", "rosenbrock"} and not any(r["error"] for r in rows.values())
     assert rows["rosenbrock"]["squeaks"] == rows["rkf45"]["squeaks"]
+
+
+def test_the_sampled_acceleration_has_no_interpolation_noise():
+    """Stance window 0.2-0.3 s of the default run: the acceleration's content in 30-100 kHz
+    (where RKF45's tiny steps leave only the harmonics) is RKF45's within 25 %. Uncapped steps
+    (longer than both the sample interval and the velocities' reaction time) gave 6x."""
+    from scipy.signal import welch
+
+    levels = []
+    for overrides in ([], ROSENBROCK):
+        run = squeaklab.simulate(overrides=overrides, duration_s=0.3)
+        window = run.acceleration_m_s2[run.time_s >= 0.2][:, 1]
+        f, psd = welch(window, fs=run.metadata["sample_rate_Hz"], nperseg=4096)
+        band = (f >= 30e3) & (f < 100e3)
+        levels.append(math.sqrt(np.trapezoid(psd[band], f[band])))
+    assert levels[1] == pytest.approx(levels[0], rel=0.25)

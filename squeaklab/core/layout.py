@@ -102,7 +102,8 @@ SET_ATOL_POSITION = 1
 SET_ATOL_VELOCITY = 2
 SET_MAX_STEP_S = 3
 SET_MIN_STEP_S = 4
-N_SETTINGS = 5
+SET_SAMPLE_INTERVAL_S = 5    # 1 / sample rate (the Rosenbrock step's cap where friction is stiff)
+N_SETTINGS = 6
 
 # --- evaluation record: what the model knows at one (t, y) ------------------------------
 EV_ACCELERATION = 0          # 3, m/s^2

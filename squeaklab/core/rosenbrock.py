@@ -110,7 +110,10 @@ def _lu_solve(a, piv, b, n):
 
 @kernel
 def linearise(t, y, f0, impact_velocity, model, stem, table, knots_per_s, jac, ft, ev, forcing, y_work):
-    """J = df/dy (exact) and f_t = df/dt (forward difference) at (t, y); f0 = f(t, y)."""
+    """J = df/dy (exact) and f_t = df/dt (forward difference) at (t, y); f0 = f(t, y).
+
+    Returns the largest row sum of |dv_dot/dv| (1/s), the rate at which the velocities react
+    to themselves: friction's slope in stick (~1e8 1/s), far less in sliding, 0 in free flight."""
     eval_forcing(t, table, knots_per_s, forcing, 0)
     jacobian(y, forcing[0:3], forcing[3:6], impact_velocity, model, stem, jac)
     evaluate(t + TIME_DIFFERENCE_S, y, impact_velocity, model, stem, table, knots_per_s, ev)
@@ -118,6 +121,16 @@ def linearise(t, y, f0, impact_velocity, model, stem, table, knots_per_s, jac, f
     n = y.shape[0]
     for i in range(n):
         ft[i] = (y_work[i] - f0[i]) / TIME_DIFFERENCE_S
+    rate = 0.0
+    for i in range(n):
+        if i % 6 < 3:               # position rows (layout.Y_*)
+            continue
+        row = 0.0
+        for j in range(n):
+            if j % 6 >= 3:
+                row += abs(jac[i, j])
+        rate = max(rate, row)
+    return rate
 
 
 @kernel
@@ -190,6 +203,21 @@ def _grown(h, norm, previous_rejected):
     return h * factor
 
 
+@inline_kernel
+def _step_cap(max_step, sample_interval, velocity_rate):
+    """The longest step allowed: ``max_step``, but no longer than the time the velocities take
+    to react to themselves (1 / velocity_rate) unless that is shorter than one sample interval.
+
+    Why: the samples come from the cubic interpolant. Across a step longer than that reaction
+    time, the interpolated velocity misses what friction does within the step, and friction's
+    sensitivity in stick (~6e6 N per m/s) turns the miss into broadband noise in the sampled
+    forces and accelerations (uncapped: 30-100 kHz content 6x RKF45's, the dominant f0 2.13
+    instead of 2.54 kHz). With the cap they agree; in free flight it does not bind."""
+    if velocity_rate > 0.0:
+        return min(max_step, max(sample_interval, 1.0 / velocity_rate))
+    return max_step
+
+
 @kernel
 def integrate_rosenbrock(state, counters, onsets, t_stop, t_end, model, stem, table, knots_per_s, settings,
                          out, t_first_sample, sample_rate_hz):
@@ -219,6 +247,7 @@ def integrate_rosenbrock(state, counters, onsets, t_stop, t_end, model, stem, ta
     clearance = model[L.CLEARANCE_M]
     max_step = settings[L.SET_MAX_STEP_S]
     min_step = settings[L.SET_MIN_STEP_S]
+    sample_interval = settings[L.SET_SAMPLE_INTERVAL_S]
 
     if counters[L.COUNT_NEXT_SAMPLE] == 0 and out.shape[0] > 0:   # the initial state is sample 0
         write_sample(t, y, impact_velocity, model, stem, table, knots_per_s, out[0])
@@ -227,6 +256,7 @@ def integrate_rosenbrock(state, counters, onsets, t_stop, t_end, model, stem, ta
     _derivative(y, ev, stem, f0)
     previous_rejected = False
     linearised = False
+    velocity_rate = 0.0
     status = L.STATUS_RUNNING
 
     while t < t_stop and t < t_end:
@@ -234,10 +264,11 @@ def integrate_rosenbrock(state, counters, onsets, t_stop, t_end, model, stem, ta
             status = L.STATUS_STEP_BUDGET
             break
         if not linearised:
-            linearise(t, y, f0, impact_velocity, model, stem, table, knots_per_s, jac, ft, ev, forcing, f_new)
+            velocity_rate = linearise(t, y, f0, impact_velocity, model, stem, table, knots_per_s, jac, ft, ev,
+                                      forcing, f_new)
             counters[L.COUNT_JACOBIANS] += 1
             linearised = True
-        h, last = _step_length(t, h, t_end, max_step)
+        h, last = _step_length(t, h, t_end, _step_cap(max_step, sample_interval, velocity_rate))
         free_flight = _penetration(y, clearance) <= 0.0
         deepest = ros_step(t, y, h, f0, k, y_new, y_stage, err, ev, impact_velocity, model, stem, table,
                            knots_per_s, jac, ft, lu, piv, rhs, free_flight)

@@ -163,12 +163,7 @@ def _solver_settings(cfg: Config, t_end: float) -> np.ndarray:
     settings[L.SET_ATOL_POSITION] = solver.atol_position_m
     settings[L.SET_ATOL_VELOCITY] = solver.atol_velocity_m_s
     settings[L.SET_MAX_STEP_S] = solver.max_step_s
-    if solver.method == "rosenbrock":
-        # An implicit step may be far longer than the explicit one. Over a step longer than the
-        # sample interval the cubic interpolant carries the stiff friction's sensitivity in
-        # stick (2 c_f F_n / v0, ~6e6 N per m/s) into the samples as broadband noise (30-100 kHz
-        # content 6x RKF45's, measured); at most one sample interval per step, it does not.
-        settings[L.SET_MAX_STEP_S] = min(solver.max_step_s, 1.0 / solver.sample_rate_Hz)
+    settings[L.SET_SAMPLE_INTERVAL_S] = 1.0 / solver.sample_rate_Hz
     settings[L.SET_MIN_STEP_S] = max(1e-15, 64 * sys.float_info.epsilon * t_end)
     return settings
 
