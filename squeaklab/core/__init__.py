@@ -10,7 +10,7 @@ from . import layout
 _LAZY = {
     "evaluate": "model", "friction_coefficient": "model", "friction_slope": "model",
     "normal_force": "model", "write_sample": "model",
-    "integrate": "rkf45", "derivative": "rkf45", "integrate_rosenbrock": "rosenbrock",
+    "integrate": "integrator", "derivative": "rkf45",
     "eval_forcing_many": "forcing",
     "jacobian": "linear", "steady_sliding_state": "linear",
 }

@@ -1,4 +1,6 @@
-"""Adaptive Runge-Kutta-Fehlberg 4(5) for the head-in-cup model, compiled.
+"""Adaptive Runge-Kutta-Fehlberg 4(5) for the head-in-cup model, compiled: the tableau, the
+step, and the helpers every method shares (error norm, step control, dense output, contact
+onset, sampling); ``core.integrator.integrate`` drives them.
 
 The method is its tableau (C, A, B, E below, as in scipy's ``rk.py``) plus one generic
 embedded step. We propagate the 5th-order solution (local extrapolation) and control the
@@ -19,7 +21,7 @@ import math
 import numpy as np
 from . import layout as L
 from .jit import inline_kernel, kernel
-from .model import evaluate, state_size, write_sample
+from .model import evaluate, write_sample
 
 # Fehlberg (1969), formula 2 of table III.
 RKF45_C = np.array([0.0, 1 / 4, 3 / 8, 12 / 13, 1.0, 1 / 2])
@@ -148,17 +150,18 @@ def _step_length(t, h, t_end, max_step):
 
 
 @inline_kernel
-def _shrunk_step(h, norm):
-    """The step to retry with after a rejection of error ``norm``."""
+def _shrunk_step(h, norm, exponent):
+    """The step to retry with after a rejection of error ``norm`` (``exponent``: -1/(q+1)
+    for an error estimate of order q)."""
     if math.isfinite(norm):
-        return h * max(MIN_FACTOR, SAFETY * norm ** ERROR_EXPONENT)
+        return h * max(MIN_FACTOR, SAFETY * norm ** exponent)
     return h * MIN_FACTOR
 
 
 @inline_kernel
-def _grown_step(h, norm, previous_rejected):
+def _grown_step(h, norm, previous_rejected, exponent):
     """The step after an accepted one of error ``norm`` (no growth right after a rejection)."""
-    factor = MAX_FACTOR if norm == 0.0 else min(MAX_FACTOR, SAFETY * norm ** ERROR_EXPONENT)
+    factor = MAX_FACTOR if norm == 0.0 else min(MAX_FACTOR, SAFETY * norm ** exponent)
     if previous_rejected:
         factor = min(1.0, factor)
     return h * factor
@@ -213,112 +216,6 @@ def _start_contact(t, y, model, counters, onsets):
     peak = (1.25 * model[L.MASS_KG] * impact_velocity * impact_velocity
             / model[L.STIFFNESS_N_M15]) ** 0.4
     return impact_velocity, 0.1 * peak / impact_velocity
-
-
-@kernel
-def integrate(state, counters, onsets, t_stop, t_end, model, stem, table, knots_per_s, settings,
-              out, t_first_sample, sample_rate_hz):
-    """Advance ``state`` (layout.STATE_*) until ``t_stop`` (a progress checkpoint) or
-    ``t_end`` (the end of the run), writing every output sample on the way.
-
-    Sample k of ``out`` is at ``t_first_sample + k / sample_rate_hz``; sample 0 is the
-    initial state, written by the first call. ``counters`` carries step counts, the next
-    sample index and the status (layout.STATUS_*) from one call to the next; ``onsets``
-    (rows of layout.ONSET_*) logs the first contact onsets. Returns nothing: on failure
-    the status says why and ``state`` holds the last accepted point.
-    """
-    n = state_size(stem)
-    y = np.empty(n)
-    y_new = np.empty(n)
-    y_stage = np.empty(n)
-    err = np.empty(n)
-    k = np.empty((N_STAGES, n))
-    f_new = np.empty(n)
-    ev = np.empty(L.N_EV)
-
-    t = state[L.STATE_T]
-    for i in range(n):
-        y[i] = state[L.STATE_Y + i]
-    h = state[L.STATE_H]
-    impact_velocity = state[L.STATE_IMPACT_VELOCITY]
-    clearance = model[L.CLEARANCE_M]
-    max_step = settings[L.SET_MAX_STEP_S]
-    min_step = settings[L.SET_MIN_STEP_S]
-
-    if counters[L.COUNT_NEXT_SAMPLE] == 0 and out.shape[0] > 0:   # the initial state is sample 0
-        write_sample(t, y, impact_velocity, model, stem, table, knots_per_s, out[0])
-        counters[L.COUNT_NEXT_SAMPLE] = 1
-    evaluate(t, y, impact_velocity, model, stem, table, knots_per_s, ev)
-    _derivative(y, ev, stem, k[0])
-    previous_rejected = False
-    status = L.STATUS_RUNNING
-
-    while t < t_stop and t < t_end:
-        if counters[L.COUNT_ACCEPTED] >= counters[L.COUNT_MAX_STEPS]:
-            status = L.STATUS_STEP_BUDGET
-            break
-        h, last = _step_length(t, h, t_end, max_step)
-        free_flight = _penetration(y, clearance) <= 0.0
-        deepest = rk_step(t, y, h, k, y_new, y_stage, err, ev, impact_velocity, model, stem, table,
-                          knots_per_s, free_flight)
-        norm = _error_norm(y, y_new, err, settings)
-        if stem is not None:
-            norm = _error_norm_with_stem(norm, y, y_new, err, settings)
-        if free_flight and deepest > ONSET_OVERSHOOT_M and norm <= 1.0:
-            norm = OVERSHOOT_NORM   # reached too deep into the cup: retry shorter
-        if not (norm <= 1.0):
-            counters[L.COUNT_REJECTED] += 1
-            h = _shrunk_step(h, norm)
-            previous_rejected = True
-            if h < min_step:
-                status = L.STATUS_NON_FINITE if not math.isfinite(norm) else L.STATUS_STEP_UNDERFLOW
-                break
-            continue
-
-        t_new = t_end if last else t + h
-        evaluate(t_new, y_new, impact_velocity, model, stem, table, knots_per_s, ev)
-        _derivative(y_new, ev, stem, f_new)
-        h_step = t_new - t
-        onset = free_flight and _penetration(y_new, clearance) > 0.0
-        if onset:
-            # The force switched on inside this step, so its interpolant is poor past the
-            # onset. Locate the onset on it, then redo the step up to there: that part is
-            # free flight, so the state at the onset (and delta-dot(-)) comes out right.
-            h_step *= _onset_fraction(h_step, y, k[0], y_new, f_new, clearance, y_stage)
-            rk_step(t, y, h_step, k, y_new, y_stage, err, ev, impact_velocity, model, stem, table,
-                    knots_per_s, False)
-            t_new = t + h_step
-            evaluate(t_new, y_new, impact_velocity, model, stem, table, knots_per_s, ev)
-            _derivative(y_new, ev, stem, f_new)
-            last = False
-            onset = _penetration(y_new, clearance) > 0.0
-
-        if t_first_sample + counters[L.COUNT_NEXT_SAMPLE] / sample_rate_hz <= t_new:
-            # most steps are far shorter than the sample interval: test before the call
-            _write_samples(t, t_new, h_step, y, k, y_new, f_new, impact_velocity, model, stem, table,
-                           knots_per_s, counters, out, t_first_sample, sample_rate_hz, y_stage)
-        counters[L.COUNT_ACCEPTED] += 1
-        t = t_end if last else t_new
-        for i in range(n):
-            y[i] = y_new[i]
-            k[0, i] = f_new[i]
-        if not last:  # a step shortened to land on t_end says nothing about the next one
-            h = _grown_step(h, norm, previous_rejected)
-        if onset:
-            impact_velocity, h_contact = _start_contact(t, y, model, counters, onsets)
-            evaluate(t, y, impact_velocity, model, stem, table, knots_per_s, ev)
-            _derivative(y, ev, stem, k[0])
-            h = min(h, h_contact)
-        previous_rejected = False
-
-    if status == L.STATUS_RUNNING and t >= t_end:
-        status = L.STATUS_DONE
-    state[L.STATE_T] = t
-    for i in range(n):
-        state[L.STATE_Y + i] = y[i]
-    state[L.STATE_H] = h
-    state[L.STATE_IMPACT_VELOCITY] = impact_velocity
-    counters[L.COUNT_STATUS] = status
 
 
 @kernel

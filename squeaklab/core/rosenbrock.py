@@ -20,7 +20,7 @@ gait forcing is the only explicit time dependence, smooth on the scale of millis
 LU factorisation of I - gamma h J per attempted step (partial pivoting, in place); a rejected
 step keeps J and f_t (same t_n, y_n) and refactorises only. Dense output, contact-onset
 location, sampling and the failure statuses are those of ``core.rkf45`` (the cubic Hermite
-interpolant is third order, the method's own).
+interpolant is third order, the method's own): ``core.integrator.integrate`` drives both.
 """
 from __future__ import annotations
 
@@ -32,10 +32,8 @@ from . import layout as L
 from .forcing import eval_forcing
 from .jit import inline_kernel, kernel
 from .linear import jacobian
-from .model import evaluate, state_size, write_sample
-from .rkf45 import (MAX_FACTOR, MIN_FACTOR, ONSET_OVERSHOOT_M, OVERSHOOT_NORM, SAFETY,
-                    _derivative, _error_norm, _error_norm_with_stem, _onset_fraction, _penetration,
-                    _start_contact, _step_length, _write_samples)
+from .model import evaluate
+from .rkf45 import _derivative, _penetration
 
 # Rang & Angermann (2005), ROS34PW2.
 ROS_GAMMA = 4.3586652150845900e-01
@@ -189,21 +187,6 @@ def ros_step(t, y, h, f0, k, y_new, y_stage, err, ev, impact_velocity, model, st
 
 
 @inline_kernel
-def _shrunk(h, norm):
-    if math.isfinite(norm):
-        return h * max(MIN_FACTOR, SAFETY * norm ** ROS_ERROR_EXPONENT)
-    return h * MIN_FACTOR
-
-
-@inline_kernel
-def _grown(h, norm, previous_rejected):
-    factor = MAX_FACTOR if norm == 0.0 else min(MAX_FACTOR, SAFETY * norm ** ROS_ERROR_EXPONENT)
-    if previous_rejected:
-        factor = min(1.0, factor)
-    return h * factor
-
-
-@inline_kernel
 def _step_cap(max_step, sample_interval, velocity_rate):
     """The longest step allowed: ``max_step``, but no longer than the time the velocities take
     to react to themselves (1 / velocity_rate) unless that is shorter than one sample interval.
@@ -216,121 +199,3 @@ def _step_cap(max_step, sample_interval, velocity_rate):
     if velocity_rate > 0.0:
         return min(max_step, max(sample_interval, 1.0 / velocity_rate))
     return max_step
-
-
-@kernel
-def integrate_rosenbrock(state, counters, onsets, t_stop, t_end, model, stem, table, knots_per_s, settings,
-                         out, t_first_sample, sample_rate_hz):
-    """``rkf45.integrate`` with the ROS34PW2 step: the same arguments, state, counters
-    (plus COUNT_JACOBIANS and COUNT_FACTORISATIONS), onset log, statuses and samples."""
-    n = state_size(stem)
-    y = np.empty(n)
-    y_new = np.empty(n)
-    y_stage = np.empty(n)
-    err = np.empty(n)
-    k = np.empty((ROS_STAGES, n))
-    f0 = np.empty(n)
-    f_new = np.empty(n)
-    rhs = np.empty(n)
-    ft = np.empty(n)
-    jac = np.empty((n, n))
-    lu = np.empty((n, n))
-    piv = np.empty(n, dtype=np.int64)
-    forcing = np.empty(L.N_FORCING)
-    ev = np.empty(L.N_EV)
-
-    t = state[L.STATE_T]
-    for i in range(n):
-        y[i] = state[L.STATE_Y + i]
-    h = state[L.STATE_H]
-    impact_velocity = state[L.STATE_IMPACT_VELOCITY]
-    clearance = model[L.CLEARANCE_M]
-    max_step = settings[L.SET_MAX_STEP_S]
-    min_step = settings[L.SET_MIN_STEP_S]
-    sample_interval = settings[L.SET_SAMPLE_INTERVAL_S]
-
-    if counters[L.COUNT_NEXT_SAMPLE] == 0 and out.shape[0] > 0:   # the initial state is sample 0
-        write_sample(t, y, impact_velocity, model, stem, table, knots_per_s, out[0])
-        counters[L.COUNT_NEXT_SAMPLE] = 1
-    evaluate(t, y, impact_velocity, model, stem, table, knots_per_s, ev)
-    _derivative(y, ev, stem, f0)
-    previous_rejected = False
-    linearised = False
-    velocity_rate = 0.0
-    status = L.STATUS_RUNNING
-
-    while t < t_stop and t < t_end:
-        if counters[L.COUNT_ACCEPTED] >= counters[L.COUNT_MAX_STEPS]:
-            status = L.STATUS_STEP_BUDGET
-            break
-        if not linearised:
-            velocity_rate = linearise(t, y, f0, impact_velocity, model, stem, table, knots_per_s, jac, ft, ev,
-                                      forcing, f_new)
-            counters[L.COUNT_JACOBIANS] += 1
-            linearised = True
-        h, last = _step_length(t, h, t_end, _step_cap(max_step, sample_interval, velocity_rate))
-        free_flight = _penetration(y, clearance) <= 0.0
-        deepest = ros_step(t, y, h, f0, k, y_new, y_stage, err, ev, impact_velocity, model, stem, table,
-                           knots_per_s, jac, ft, lu, piv, rhs, free_flight)
-        counters[L.COUNT_FACTORISATIONS] += 1
-        norm = _error_norm(y, y_new, err, settings)
-        if stem is not None:
-            norm = _error_norm_with_stem(norm, y, y_new, err, settings)
-        if deepest == math.inf:
-            norm = math.inf
-        elif free_flight and deepest > ONSET_OVERSHOOT_M and norm <= 1.0:
-            norm = OVERSHOOT_NORM   # reached too deep into the cup: retry shorter
-        if not (norm <= 1.0):
-            counters[L.COUNT_REJECTED] += 1
-            h = _shrunk(h, norm)
-            previous_rejected = True
-            if h < min_step:
-                status = L.STATUS_NON_FINITE if not math.isfinite(norm) else L.STATUS_STEP_UNDERFLOW
-                break
-            continue
-
-        t_new = t_end if last else t + h
-        evaluate(t_new, y_new, impact_velocity, model, stem, table, knots_per_s, ev)
-        _derivative(y_new, ev, stem, f_new)
-        h_step = t_new - t
-        onset = free_flight and _penetration(y_new, clearance) > 0.0
-        if onset:
-            # as in rkf45.integrate: locate the onset on the interpolant, redo the free-flight
-            # part of the step up to it (the same J and f_t: still (t, y))
-            h_step *= _onset_fraction(h_step, y, f0, y_new, f_new, clearance, y_stage)
-            ros_step(t, y, h_step, f0, k, y_new, y_stage, err, ev, impact_velocity, model, stem, table,
-                     knots_per_s, jac, ft, lu, piv, rhs, False)
-            counters[L.COUNT_FACTORISATIONS] += 1
-            t_new = t + h_step
-            evaluate(t_new, y_new, impact_velocity, model, stem, table, knots_per_s, ev)
-            _derivative(y_new, ev, stem, f_new)
-            last = False
-            onset = _penetration(y_new, clearance) > 0.0
-
-        if t_first_sample + counters[L.COUNT_NEXT_SAMPLE] / sample_rate_hz <= t_new:
-            k[0, :] = f0            # _write_samples reads f(t, y) from k[0]
-            _write_samples(t, t_new, h_step, y, k, y_new, f_new, impact_velocity, model, stem, table,
-                           knots_per_s, counters, out, t_first_sample, sample_rate_hz, y_stage)
-        counters[L.COUNT_ACCEPTED] += 1
-        t = t_end if last else t_new
-        for i in range(n):
-            y[i] = y_new[i]
-            f0[i] = f_new[i]
-        linearised = False
-        if not last:
-            h = _grown(h, norm, previous_rejected)
-        if onset:
-            impact_velocity, h_contact = _start_contact(t, y, model, counters, onsets)
-            evaluate(t, y, impact_velocity, model, stem, table, knots_per_s, ev)
-            _derivative(y, ev, stem, f0)
-            h = min(h, h_contact)
-        previous_rejected = False
-
-    if status == L.STATUS_RUNNING and t >= t_end:
-        status = L.STATUS_DONE
-    state[L.STATE_T] = t
-    for i in range(n):
-        state[L.STATE_Y + i] = y[i]
-    state[L.STATE_H] = h
-    state[L.STATE_IMPACT_VELOCITY] = impact_velocity
-    counters[L.COUNT_STATUS] = status

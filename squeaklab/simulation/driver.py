@@ -181,7 +181,7 @@ class _Integration:
 
 def _integrate(setup: Setup, start: _Start, n_out: int, progress: ProgressCallback | None) -> _Integration:
     """Drive the compiled integrator over the run in PROGRESS_WINDOWS windows."""
-    from ..core import integrate, integrate_rosenbrock
+    from ..core import integrate
 
     cfg = setup.config
     fs = cfg.solver.sample_rate_Hz
@@ -203,10 +203,11 @@ def _integrate(setup: Setup, start: _Start, n_out: int, progress: ProgressCallba
     wall_start = time.perf_counter()
     # progress checkpoints; a zero-length run makes one call that writes sample 0
     checkpoints = np.linspace(t0, t_end, PROGRESS_WINDOWS + 1)[1:] if t_end > t0 else [t0]
-    step = integrate_rosenbrock if cfg.solver.method == "rosenbrock" else integrate
+    # the method is the type of this argument: None for RKF45, the LU pivots for Rosenbrock
+    pivots = np.empty(start.y.size, dtype=np.int64) if cfg.solver.method == "rosenbrock" else None
     for t_stop in checkpoints:
-        step(state, counters, onsets, t_stop, t_end, setup.model, setup.stem, table, knots_per_s, settings,
-                  out, t0, fs)
+        integrate(state, counters, onsets, t_stop, t_end, setup.model, setup.stem, table, knots_per_s, settings,
+                  out, t0, fs, pivots)
         if progress is not None:
             progress(float(state[L.STATE_T]) - t0, t_end - t0, int(counters[L.COUNT_ACCEPTED]))
         if counters[L.COUNT_STATUS] != L.STATUS_RUNNING:
