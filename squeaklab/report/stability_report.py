@@ -149,9 +149,11 @@ def modes_figure(tables: list[ModeTable], title: str):
     norm = colors.Normalize(0.0, 1.0)
     markers = "osD^v<>ph*"
     for i, table in enumerate(tables):
+        marker = markers[i % len(markers)]
         ax.scatter(table.growth_rate_1_s, table.frequency_Hz / 1e3, c=table.stem_energy_share, cmap="coolwarm",
-                   norm=norm, marker=markers[i % len(markers)], s=46, edgecolors="k", linewidths=0.6,
-                   label=f"t = {table.time_s:.3f} s" + ("" if table.in_contact else " (no contact)"), zorder=3)
+                   norm=norm, marker=marker, s=46, edgecolors="k", linewidths=0.6, zorder=3)
+        ax.scatter([], [], marker=marker, s=46, facecolors="white", edgecolors="k", linewidths=0.6,
+                   label=f"t = {table.time_s:.3f} s" + ("" if table.in_contact else " (no contact)"))
         for k in range(table.frequency_Hz.size):
             ax.annotate(str(k + 1), (table.growth_rate_1_s[k], table.frequency_Hz[k] / 1e3), fontsize=7,
                         xytext=(4, 3), textcoords="offset points", color="0.25")
@@ -249,8 +251,10 @@ def write_stability(m: StabilityMap, out, *, critical: CriticalFriction | None =
                                  "friction_range": [float(locus.friction[0]), float(locus.friction[-1])],
                                  "points": int(locus.friction.size),
                                  "frictionless_pair_nearest_onset_Hz": locus.coupled_modes_Hz}
-    title = (f"Modes of steady sliding — {m.settings.get('stem') or 'rigid stem'}; "
-             f"{m.settings['friction']['law']} friction")
+    friction = m.settings["friction"]
+    law = (f"Coulomb μ {friction['dynamic']:g}" if friction["law"] == "coulomb" else
+           f"{friction['law']} c_f {friction['static']:g}, c_d {friction['dynamic']:g}")
+    title = f"Modes of steady sliding — {m.settings.get('stem') or 'rigid stem'}; {law}"
 
     def fill(folder):
         (folder / "stability.csv").write_text(stability_csv(m))
