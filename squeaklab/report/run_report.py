@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..base import files
+from ..inputs.parameters import stem_label
 from .document import (Bullets, Document, Figure, Paragraph, Section, Table, count, number, percent,
                        si, si_range, to_html, to_markdown, yes_no)
 from ..base.errors import SqueaklabError, name
@@ -97,6 +98,9 @@ def run_document(a, source: str) -> Document:
         f"Implant: head radius {si(imp.head_radius_m, 'm')}, radial clearance {si(imp.radial_clearance_m, 'm')}, "
         f"{imp.material}; contact law {cfg.contact.model}; friction {fr.law} (c_f {number(fr.static)}, "
         f"c_d {number(fr.dynamic)}); support damping {si(cfg.support.damping_N_s_m, 'N s/m')}; gait {gait}.",
+        f"Stem: {stem_label(cfg) or 'rigid (the head carries the load)'}; vibration analysed: the "
+        f"{a.vibration.body}'s; integrator {cfg.solver.method} (relative tolerance {cfg.solver.rtol * 1e6:g} × 10⁻⁶, "
+        f"{info.accepted_steps or 0:,} accepted steps).",
         f"Settled contact from {si(info.settled_from_s, 's')} (after {count(info.contact_onsets or 0, 'contact onset')}); "
         f"everything below is over the settled contact. While settling δ reached {si(pen.max_during_settling_m, 'm')} "
         f"and the normal force {si(pen.max_force_during_settling_N, 'N')}.",
