@@ -2,8 +2,8 @@
 
 At each instant the load and the head's angular velocity are frozen; the head centre then
 has a steady-sliding equilibrium (``core.steady_sliding_state``: the contact normal tilted
-from the net load by the friction angle). The 6x6 Jacobian of the state equation there
-(``core.jacobian``, analytic) has three pairs of eigenvalues: the normal (Hertz) contact
+from the net load by the friction angle). With a rigid stem the 6x6 Jacobian of the state
+equation there (``core.jacobian``, analytic) has three pairs of eigenvalues: the normal (Hertz) contact
 mode and two tangential "pendulum" modes. A mode with a positive real part grows: the joint
 is unstable at that instant and a small disturbance turns into a squeak at that frequency.
 
@@ -11,6 +11,11 @@ The negative slope of the Stribeck law is negative damping along the sliding dir
 Coulomb friction leaves that mode neutral and damps the one across it. The model of Askari
 et al. 2014 has nothing else damping the head's tangential motion, so it is unstable at any
 friction with c_f > c_d; the support damping (``support.damping_N_s_m``) gives it an onset.
+
+With a compliant stem (``stem.model = "compliant"``) the Jacobian is 12x12 (six pairs: the
+head's and the stem body's), and the follower friction force can couple two of them into a
+growing pair even under Coulomb friction: mode coupling, whose onset is set by the stem's
+mass, frequencies, directions and damping. ``StabilityMap.mechanism`` tells the two apart.
 
 The linearisation uses delta-dot(-) = ``contact.reference_impact_velocity_m_s`` for the
 dissipative contact laws (it only sets the damping of the normal mode), unless
