@@ -97,7 +97,7 @@ def test_compliant_jacobian_matches_central_differences():
     core.jacobian(y, load, omega, 0.5, model, stem, analytic)
     numeric = np.zeros((12, 12))
     for j in range(12):
-        step = (1e-12 if j % 6 < 3 else 1e-7) * 1.0
+        step = 1e-12 if j % 6 < 3 else 1e-7
         plus, minus = y.copy(), y.copy()
         plus[j] += step
         minus[j] -= step

@@ -148,9 +148,10 @@ def ros_step(t, y, h, f0, k, y_new, y_stage, err, ev, impact_velocity, model, st
         return math.inf
     deepest = -math.inf
     for s in range(ROS_STAGES):
-        if s == 0:
+        # the right-hand side h f(stage) + gamma_i h^2 f_t + h J (sum_{j<s} gamma_sj k_j), into k[s]
+        if s == 0:                          # stage 1 sits at (t, y): f is known
             for i in range(n):
-                y_stage[i] = f0[i]          # stage 1 sits at (t, y): f is known
+                k[0, i] = h * f0[i] + ROS_GAMMA_SUM[0] * h * h * ft[i]
         else:
             for i in range(n):
                 acc = 0.0
@@ -162,18 +163,15 @@ def ros_step(t, y, h, f0, k, y_new, y_stage, err, ev, impact_velocity, model, st
             evaluate(t + ROS_C[s] * h, y_stage, impact_velocity, model, stem, table, knots_per_s, ev)
             _derivative(y_stage, ev, stem, rhs)
             for i in range(n):
-                y_stage[i] = rhs[i]
-        # rhs = h f(stage) + gamma_i h^2 f_t + h J (sum_{j<s} gamma_sj k_j)
-        for i in range(n):
-            acc = 0.0
-            for j in range(s):
-                acc += ROS_G[s, j] * k[j, i]
-            rhs[i] = acc                    # reuse rhs as the combination of earlier stages
-        for i in range(n):
-            coupling = 0.0
-            for j in range(n):
-                coupling += jac[i, j] * rhs[j]
-            k[s, i] = h * y_stage[i] + ROS_GAMMA_SUM[s] * h * h * ft[i] + h * coupling
+                acc = 0.0
+                for j in range(s):
+                    acc += ROS_G[s, j] * k[j, i]
+                y_stage[i] = acc            # the stage state is no longer needed
+            for i in range(n):
+                coupling = 0.0
+                for j in range(n):
+                    coupling += jac[i, j] * y_stage[j]
+                k[s, i] = h * rhs[i] + ROS_GAMMA_SUM[s] * h * h * ft[i] + h * coupling
         _lu_solve(lu, piv, k[s], n)
     for i in range(n):
         acc = 0.0

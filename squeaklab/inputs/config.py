@@ -404,11 +404,10 @@ def _derive_and_cross_check(cfg: dict) -> None:
             imp[key] = getattr(material, key)
     if imp["head_mass_kg"] is None:
         imp["head_mass_kg"] = imp["density_kg_m3"] * 4.0 / 3.0 * math.pi * imp["head_radius_m"] ** 3
+    from .parameters import stem_directions      # numpy, only when a config is resolved
+
     stem = cfg["stem"]
-    axis = math.sqrt(sum(v * v for v in stem["axis"]))
-    along = sum(a * b for a, b in zip(stem["axis"], stem["bending_axis"])) / axis
-    bending = math.sqrt(max(0.0, sum(b * b for b in stem["bending_axis"]) - along * along))
-    if bending <= 1e-6 * math.sqrt(sum(b * b for b in stem["bending_axis"])):
+    if stem_directions(stem["axis"], stem["bending_axis"]) is None:
         raise ConfigError("stem.bending_axis", list(stem["bending_axis"]),
                           f"must not be parallel to stem.axis = {list(stem['axis'])}")
     fr = cfg["friction"]

@@ -63,15 +63,24 @@ class StemMatrices:
     compliance_m_N: np.ndarray        # K_s^-1
 
 
+def stem_directions(axis, bending_axis) -> np.ndarray | None:
+    """The stem's principal directions as rows: a_1 = axis normalised, a_2 = bending_axis
+    without its part along a_1, normalised, a_3 = a_1 x a_2; None when bending_axis is
+    (numerically) parallel to axis."""
+    axial = np.asarray(axis, dtype=float)
+    axial = axial / np.linalg.norm(axial)
+    given = np.asarray(bending_axis, dtype=float)
+    bending = given - (given @ axial) * axial
+    if np.linalg.norm(bending) <= 1e-6 * np.linalg.norm(given):
+        return None
+    bending = bending / np.linalg.norm(bending)
+    return np.vstack([axial, bending, np.cross(axial, bending)])
+
+
 def stem_matrices(cfg) -> StemMatrices:
     """K_s, C_s and K_s^-1 of the ``[stem]`` section (whatever its model)."""
     stem = cfg.stem
-    axial = np.asarray(stem.axis, dtype=float)
-    axial = axial / np.linalg.norm(axial)
-    bending = np.asarray(stem.bending_axis, dtype=float)
-    bending = bending - (bending @ axial) * axial
-    bending = bending / np.linalg.norm(bending)
-    directions = np.vstack([axial, bending, np.cross(axial, bending)])
+    directions = stem_directions(stem.axis, stem.bending_axis)
     frequencies = np.array([stem.axial_frequency_Hz, stem.bending_frequency_1_Hz, stem.bending_frequency_2_Hz])
     omega = 2.0 * math.pi * frequencies
     outer = np.einsum("ij,ik->ijk", directions, directions)

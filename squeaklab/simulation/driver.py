@@ -20,7 +20,7 @@ from ..inputs.config import Config, argument, resolve_config
 from ..core import layout as L
 from ..base.errors import IntegrationError, ParameterError
 from ..inputs.gait import Gait, gait_from_config
-from ..inputs.parameters import Derived, derive, model_vector, stem_matrices, stem_vector, supported_mass_kg
+from ..inputs.parameters import Derived, derive, model_vector, stem_vector, supported_mass_kg
 from .result import Result
 from .schema import COLUMNS_PER_SAMPLE, SCHEMA_VERSION, arrays_for
 
@@ -124,7 +124,8 @@ def _stem_start(setup: Setup, t0: float, head_position: np.ndarray, position, ve
         return None, None
     if position is None:
         weight = np.array([0.0, 0.0, cfg.stem.mass_kg * cfg.gait.gravity_m_s2])
-        position = head_position + stem_matrices(cfg).compliance_m_N @ (setup.gait.load_cup_N(t0) - weight)
+        compliance = setup.stem[L.STEM_COMPLIANCE_M_N:L.STEM_COMPLIANCE_M_N + 9].reshape(3, 3)
+        position = head_position + compliance @ (setup.gait.load_cup_N(t0) - weight)
     else:
         position = _vector3("initial_stem_position_m", position, MAX_STEM_POSITION_M, "m")
     velocity = (np.zeros(3) if velocity is None
@@ -204,7 +205,7 @@ def _integrate(setup: Setup, start: _Start, n_out: int, progress: ProgressCallba
     # progress checkpoints; a zero-length run makes one call that writes sample 0
     checkpoints = np.linspace(t0, t_end, PROGRESS_WINDOWS + 1)[1:] if t_end > t0 else [t0]
     # the method is the type of this argument: None for RKF45, the LU pivots for Rosenbrock
-    pivots = np.empty(start.y.size, dtype=np.int64) if cfg.solver.method == "rosenbrock" else None
+    pivots = np.empty(y.size, dtype=np.int64) if cfg.solver.method == "rosenbrock" else None
     for t_stop in checkpoints:
         integrate(state, counters, onsets, t_stop, t_end, setup.model, setup.stem, table, knots_per_s, settings,
                   out, t0, fs, pivots)
