@@ -89,6 +89,18 @@ def is_position(i, n):
 
 
 @inline_kernel
+def position_entry(i, n):
+    """Where the i-th of the n/2 positions (the head's three, then the body's) sits in y."""
+    return i if i < 3 else 3 + i
+
+
+@inline_kernel
+def velocity_entry(i, n):
+    """Where the i-th velocity (the rate of ``position_entry(i, n)``) sits in y."""
+    return 3 + i if i < 3 else 3 + (n - 6) // 2 + i
+
+
+@inline_kernel
 def error_norm(y, y_new, err, settings):
     """RMS of the error scaled by atol + rtol |y| over every entry of y (layout.Y_*), with the
     position or the velocity atol by the entry's kind: the head's six first, then a body's

@@ -14,11 +14,13 @@ Gamma:
                           + gamma_i h^2 f_t + h J sum_{j<i} gamma_ij k_j
     y_{n+1} = y_n + sum_i b_i k_i,   error = sum_i (b_i - bhat_i) k_i
 
-J is the exact analytic Jacobian of ``jacobian.state_jacobian`` (6x6, or 12x12 with a compliant stem)
-under the load and angular velocity at t_n; f_t is a forward difference in t alone (the gait
-forcing is the only explicit time dependence, smooth on the scale of milliseconds). One LU
-factorization of I - gamma h J per attempted step (partial pivoting, in place); a rejected
-step keeps J and f_t (same t_n, y_n) and refactorizes only. Dense output, contact-onset
+J is the exact analytic Jacobian of ``jacobian.state_jacobian`` (n x n: 6, 12 with a compliant
+stem, 6 + 2 m with a structure) under the load and angular velocity at t_n; f_t is a forward
+difference in t alone (the gait forcing is the only explicit time dependence, smooth on the
+scale of milliseconds). Every body's positions move at its velocities, so J = [[0, I], [A_x,
+A_v]] and the system (I - gamma h J) k = r reduces to one of half the size, E = I - gamma h A_v
+- (gamma h)^2 A_x: one LU factorization of E per attempted step (partial pivoting, in place); a
+rejected step keeps J and f_t (same t_n, y_n) and refactorizes only. Dense output, contact-onset
 location, sampling and the failure statuses are those of ``common`` (the cubic Hermite
 interpolant is third order, the method's own).
 """
@@ -30,7 +32,8 @@ from typing import NamedTuple
 import numpy as np
 
 from . import layout as L
-from .common import error_exponent, is_position, step_accepted, step_cap, trial_step, workspace
+from .common import (error_exponent, is_position, position_entry, step_accepted, step_cap, trial_step,
+                     velocity_entry, workspace)
 from .forcing import eval_forcing
 from .jacobian import state_jacobian
 from .jit import implements, inline_kernel, kernel
@@ -153,11 +156,17 @@ def ros_stages(t, y, h, f0, k, y_new, y_stage, err, ev, impact_velocity, model, 
     I - gamma h J is singular (the caller rejects the step). Inlined into each method that
     takes the step, so that it is one call from the loop."""
     n = y.shape[0]
-    for i in range(n):
-        for j in range(n):
-            lu[i, j] = -ROS_GAMMA * h * jac[i, j]
-        lu[i, i] += 1.0
-    if not _lu_factor(lu, piv, n):
+    half = n // 2
+    g = ROS_GAMMA * h
+    # J = [[0, I], [A_x, A_v]] over (positions, velocities): every body's positions move at its
+    # velocities. So (I - g J) [a; b] = [r1; r2] is b = E^-1 (r2 + g A_x r1), a = r1 + g b with
+    # E = I - g A_v - g^2 A_x, half the size: an eighth of the factorization's work.
+    for r in range(half):
+        row = velocity_entry(r, n)
+        for c in range(half):
+            lu[r, c] = -g * jac[row, velocity_entry(c, n)] - g * g * jac[row, position_entry(c, n)]
+        lu[r, r] += 1.0
+    if not _lu_factor(lu, piv, half):
         return math.inf
     deepest = -math.inf
     for s in range(ROS_STAGES):
@@ -180,12 +189,24 @@ def ros_stages(t, y, h, f0, k, y_new, y_stage, err, ev, impact_velocity, model, 
                 for j in range(s):
                     acc += ROS_G[s, j] * k[j, i]
                 y_stage[i] = acc            # the stage state is no longer needed
-            for i in range(n):
+            for r in range(half):
+                row = velocity_entry(r, n)
+                position = position_entry(r, n)
                 coupling = 0.0
                 for j in range(n):
-                    coupling += jac[i, j] * y_stage[j]
-                k[s, i] = h * rhs[i] + ROS_GAMMA_SUM[s] * h * h * ft[i] + h * coupling
-        _lu_solve(lu, piv, k[s], n)
+                    coupling += jac[row, j] * y_stage[j]
+                k[s, position] = h * rhs[position] + ROS_GAMMA_SUM[s] * h * h * ft[position] + h * y_stage[row]
+                k[s, row] = h * rhs[row] + ROS_GAMMA_SUM[s] * h * h * ft[row] + h * coupling
+        for r in range(half):               # r2 + g A_x r1, into rhs (free now)
+            row = velocity_entry(r, n)
+            acc = k[s, row]
+            for c in range(half):
+                acc += g * jac[row, position_entry(c, n)] * k[s, position_entry(c, n)]
+            rhs[r] = acc
+        _lu_solve(lu, piv, rhs, half)
+        for r in range(half):
+            k[s, velocity_entry(r, n)] = rhs[r]
+            k[s, position_entry(r, n)] += g * rhs[r]
     for i in range(n):
         acc = 0.0
         e = 0.0
