@@ -311,7 +311,6 @@ def test_an_unexpected_error_is_one_line_exit_70(monkeypatch, tmp_path):
 @pytest.mark.parametrize("signame, code", [("SIGINT", 130), ("SIGTERM", 143)])
 def test_a_signal_mid_run_is_one_message_and_leaves_nothing(tmp_path, signame, code):
     import signal
-    import time
 
     script = "import sys; from squeaklab.cli.main import main; sys.exit(main(sys.argv[1:]))"
     # RKF45 over three cycles: about ten seconds of integration, interrupted at its first progress line

@@ -148,7 +148,7 @@ def test_beam_defaults_make_a_structure_with_a_load_path_and_three_rigid_transla
     assert np.allclose(np.diag(modes.effective_mass_kg[modes.rigid]), total_kg, rtol=1e-9)
     assert total_kg > total
     # at rest the structure passes the whole load to the head (a free structure)
-    assert np.allclose(setup.stem.head_load, np.eye(3), atol=1e-9)
+    assert np.allclose(setup.reduction.arrays.head_load, np.eye(3), atol=1e-9)
 
 
 def test_coupled_frictionless_modes_are_the_generalized_eigenvalues_of_head_contact_and_structure():
@@ -251,12 +251,12 @@ def test_a_built_beam_written_as_matrices_reads_back_as_the_same_structure(tmp_p
 
 def test_the_soft_tissue_carries_no_static_load():
     setup = prepare(overrides=["stem.model=beam", "stem.tissue_stiffness_N_m=1e6"])
-    assert np.allclose(setup.stem.head_load, np.eye(3), atol=1e-9)
+    assert np.allclose(setup.reduction.arrays.head_load, np.eye(3), atol=1e-9)
     # the femur at rest (head held) is where it is without the tissue
     plain = prepare(overrides=["stem.model=beam"])
     load = np.array([300.0, -200.0, 2000.0])
-    rest = setup.reduction.transform[:, 3:] @ (setup.stem.static_load @ load)
-    rest_plain = plain.reduction.transform[:, 3:] @ (plain.stem.static_load @ load)
+    rest = setup.reduction.transform[:, 3:] @ (setup.reduction.arrays.static_load @ load)
+    rest_plain = plain.reduction.transform[:, 3:] @ (plain.reduction.arrays.static_load @ load)
     femur = list(setup.reduction.model.load_dofs)
     assert np.allclose(rest[femur], rest_plain[femur], rtol=1e-6, atol=1e-15)
 

@@ -132,29 +132,33 @@ def _compliant_equilibrium(load, omega, model, stem, y):
 STRUCTURE_GROUNDING_PASSES = 4     # the grounding's force K_pp p, from the head's last position
 
 
+@inline_kernel
+def _contact_load(stem, row, load, y):
+    """One component of the load a structure's contact carries at rest: B_p F + g G_p - K_pp p."""
+    acc = stem[row, L.STRUCTURE_HEAD_GRAVITY_COLUMN]
+    for j in range(3):
+        acc += stem[row, j] * load[j] - stem[row, L.STRUCTURE_HEAD_STIFFNESS_COLUMN + j] * y[j]
+    return acc
+
+
 @for_body(body_equilibrium, "structure")
 def _structure_equilibrium(load, omega, model, stem, y):
+    m = structure.modes(stem)
+    head = structure.head_row(m)
     used = NO_LOAD
     for _ in range(STRUCTURE_GROUNDING_PASSES):
-        fx = stem.head_gravity[0] - (stem.head_stiffness[0, 0] * y[0] + stem.head_stiffness[0, 1] * y[1]
-                                      + stem.head_stiffness[0, 2] * y[2])
-        fy = stem.head_gravity[1] - (stem.head_stiffness[1, 0] * y[0] + stem.head_stiffness[1, 1] * y[1]
-                                      + stem.head_stiffness[1, 2] * y[2])
-        fz = stem.head_gravity[2] - (stem.head_stiffness[2, 0] * y[0] + stem.head_stiffness[2, 1] * y[1]
-                                      + stem.head_stiffness[2, 2] * y[2])
-        for j in range(3):
-            fx += stem.head_load[0, j] * load[j]
-            fy += stem.head_load[1, j] * load[j]
-            fz += stem.head_load[2, j] * load[j]
+        fx = _contact_load(stem, head, load, y)
+        fy = _contact_load(stem, head + 1, load, y)
+        fz = _contact_load(stem, head + 2, load, y)
         if fx == 0.0 and fy == 0.0 and fz == 0.0:
             return NO_LOAD
         used, nx, ny, nz, fn = sliding_normal(fx, fy, fz, omega, model)
         _place_head(nx, ny, nz, fn, model, y)
-    m = structure.modes(stem)
+    static = structure.static_row(m)
     for i in range(m):
-        eta = stem.static_gravity[i]
+        eta = stem[static + i, L.STRUCTURE_STATIC_GRAVITY_COLUMN]
         for j in range(3):
-            eta += stem.static_load[i, j] * load[j]
+            eta += stem[static + i, j] * load[j]
         y[6 + i] = eta
     return used
 
@@ -218,8 +222,8 @@ def _compliant_jacobian(y, omega, impact_velocity, model, stem, jac):
 
 @for_body(body_jacobian, "structure")
 def _structure_jacobian(y, omega, impact_velocity, model, stem, jac):
-    """x'' = S x + D x' + H F_head(p, p') (+ load and gravity, constant here): the structure's S
-    and D where x and x' sit in y, and H times the head force's derivatives."""
+    """x'' = W y + H F_head(p, p') (+ load and gravity, constant here): the structure's W in the
+    rows of x'', and H times the head force's derivatives."""
     n = y.shape[0]
     m = structure.modes(stem)
     for i in range(n):
@@ -239,13 +243,12 @@ def _structure_jacobian(y, omega, impact_velocity, model, stem, jac):
     for r in range(3 + m):
         jac[structure.x_index(r, m), structure.v_index(r, m)] = 1.0
         row = structure.v_index(r, m)
-        for c in range(3 + m):
-            jac[row, structure.x_index(c, m)] += stem.accel_x[r, c]
-            jac[row, structure.v_index(c, m)] += stem.accel_v[r, c]
+        for c in range(n):
+            jac[row, c] += stem[r, c]
         for c in range(6):
             acc = 0.0
             for i in range(3):
-                acc += stem.accel_head[r, i] * d[6 * i + c]
+                acc += stem[r, n + L.STRUCTURE_HEAD_FORCE_COLUMN + i] * d[6 * i + c]
             jac[row, c] += acc
 
 

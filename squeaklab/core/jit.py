@@ -74,10 +74,8 @@ def body_kind_of_type(body_type) -> str | None:
     """The kind of body a numba type of the ``stem`` argument stands for."""
     if isinstance(body_type, (types.NoneType, types.Omitted)):
         return "rigid"
-    if isinstance(body_type, types.Array) and body_type.ndim == 1:
-        return "compliant"
-    if isinstance(body_type, types.BaseNamedTuple) and body_type.instance_class.__name__ == "Structure":
-        return "structure"
+    if isinstance(body_type, types.Array):
+        return {1: "compliant", 2: "structure"}.get(body_type.ndim)
     return None
 
 
@@ -85,13 +83,14 @@ def body_kind_of_value(stem) -> str:
     """The same for a value (plain Python, ``NUMBA_DISABLE_JIT=1``)."""
     if stem is None:
         return "rigid"
-    return "structure" if type(stem).__name__ == "Structure" else "compliant"
+    return "structure" if stem.ndim == 2 else "compliant"
 
 
 def body_operation(prototype):
     """An operation of the model whose code depends on the body behind the head, resolved from
     the type of its ``stem`` argument when compiled (None: a rigid stem; the compliant stem's
-    1-D array; a ``structure.Structure``), so each compiled kernel holds one body's code. The
+    1-D array; a structure's packed 2-D array, ``structure``), so each compiled kernel holds one
+    body's code. The
     kinds register with ``for_body``; in plain Python the call goes by the value's kind."""
     import inspect
 

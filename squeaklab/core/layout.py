@@ -64,6 +64,18 @@ Y_STEM_VELOCITY = 9
 N_Y_RIGID = 6
 N_Y_COMPLIANT = 12
 
+# --- a structure (``stem`` a square 2-D array of 13 + 2 m rows and columns; core.structure) -------
+# columns: y's n = 6 + 2 m, then these (offsets after n):
+STRUCTURE_LOAD_COLUMN = 0          # 3: the gait load's
+STRUCTURE_HEAD_FORCE_COLUMN = 3    # 3: the force on the head's
+STRUCTURE_CONSTANT_COLUMN = 6      # 1: gravity's
+STRUCTURE_EXTRA_COLUMNS = 7
+# in the HEAD rows and the STATIC rows (from column 0: the load's 3 first)
+STRUCTURE_HEAD_GRAVITY_COLUMN = 3
+STRUCTURE_HEAD_STIFFNESS_COLUMN = 4
+STRUCTURE_STATIC_GRAVITY_COLUMN = 3
+STRUCTURE_FIXED_SIZE = 13          # the array is STRUCTURE_FIXED_SIZE + 2 m square
+
 # --- integrator state vector (``state``) -------------------------------------------------
 STATE_T = 0
 STATE_H = 1                  # next trial step, s

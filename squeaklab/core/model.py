@@ -81,7 +81,7 @@ def normal_force(penetration_m, penetration_rate_m_s, impact_velocity_m_s, model
 
 
 # --- what depends on the body behind the head: a rigid stem (None), the compliant stem's array,
-# or a structure.Structure (jit.body_operation resolves each from the type of ``stem``) -------------
+# or a structure's packed 2-D array (jit.body_operation resolves each from the type of ``stem``) -------------
 
 @body_operation
 def state_size(stem):
@@ -206,17 +206,11 @@ def _compliant_outputs(y, ev, stem, row):
 
 @for_body(body_outputs, "structure")
 def _structure_outputs(y, ev, stem, row):
-    m = structure.modes(stem)
     load = ev[L.EV_LOAD:L.EV_LOAD + 3]
     force = ev[L.EV_HEAD_FORCE:L.EV_HEAD_FORCE + 3]
     for i in range(3):
-        position = 0.0
-        velocity = 0.0
-        for j in range(3 + m):
-            position += stem.out_x[i, j] * y[structure.x_index(j, m)]
-            velocity += stem.out_x[i, j] * y[structure.v_index(j, m)]
-        row[L.OUT_STEM_POSITION + i] = position
-        row[L.OUT_STEM_VELOCITY + i] = velocity
+        row[L.OUT_STEM_POSITION + i] = structure.output_displacement(i, y, stem)
+        row[L.OUT_STEM_VELOCITY + i] = structure.output_velocity(i, y, stem)
         ev[L.EV_STEM_ACCELERATION + i] = structure.output_acceleration(i, y, load, force, stem)
 
 
@@ -242,7 +236,7 @@ def _compliant_response(model, stem):
 
 @for_body(body_response, "structure")
 def _structure_response(model, stem):
-    return stem.head_inverse_mass_1_kg, stem.velocity_rate_1_s
+    return structure.head_inverse_mass(stem), structure.velocity_rate(stem)
 
 
 @kernel
@@ -288,7 +282,7 @@ def evaluate(t, y, impact_velocity_m_s, model, stem, table, knots_per_s, ev):
     body's with a compliant stem), writing the record ``ev`` (layout.EV_*).
 
     ``stem`` is None for a rigid stem (the stem entries of ``ev`` are then left as they are),
-    the compliant stem's array (layout.STEM_*) or a ``structure.Structure``. numba compiles one
+    the compliant stem's array (layout.STEM_*) or a structure's packed 2-D array (``structure``). numba compiles one
     version for each, with only that body's code (``couple_body``), so the rigid loop runs on
     fixed-size (6-entry) loops with no branch on the model: either costs it 25-35 %."""
     eval_forcing(t, table, knots_per_s, ev, L.EV_LOAD)  # load (3) and omega (3), contiguous in ev

@@ -10,44 +10,55 @@ head displacement, plus the fixed-interface modes). In them
 
 with F_head the contact's normal force, friction and the support damping on the head, and
 the model's state is y = [p, p', eta, eta'] (n = 6 + 2 m entries; the head first, as for every
-body). Everything here is M^-1 of it, packed as a ``Structure``: x'' = S x + D x' + L F
-+ g G' + H F_head (G' = M^-1 G), two small dense matrix-vector products per evaluation.
+body). The core takes M^-1 of it packed in one square 2-D array (13 + 2 m rows and columns, so
+a call passes one array, not a dozen): x'' = W y + L F + H F_head + g G' (W = [-M^-1 K | -M^-1 C]
+laid out over y), one contiguous dot product per coordinate. The rows:
+
+    [0, 3 + m)          x'' of each coordinate: W over y's n columns, then L (3), H (3), g G' (1)
+    OUT_ACCEL (3)       the output node's acceleration, the same columns
+    OUT_DISPLACEMENT (3)  its displacement over y's columns
+    HEAD (3)            the load the contact carries at rest: B_p (3), g G_p (1), K_pp (3)
+    STATIC (m)          eta at rest: K_eta^-1 B_eta (3), K_eta^-1 g G_eta (1)
+    SCALARS (1)         the largest row sums over p of |H| (1/kg) and of |M^-1 C| (1/s)
+
+``inputs.structure.pack`` writes it (the column offsets are ``layout.STRUCTURE_*``).
 """
 from __future__ import annotations
 
-from typing import NamedTuple
-
-import numpy as np
-
 from .jit import inline_kernel
-
-
-class Structure(NamedTuple):
-    """A reduced linear structure (see the module docstring; n_x = 3 + m rows)."""
-    accel_x: np.ndarray          # (n_x, n_x): -M^-1 K
-    accel_v: np.ndarray          # (n_x, n_x): -M^-1 C
-    accel_load: np.ndarray       # (n_x, 3): M^-1 B
-    accel_head: np.ndarray       # (n_x, 3): M^-1 [I; 0]
-    accel_gravity: np.ndarray    # (n_x,): g M^-1 G, m/s^2 (the weight of every mass, pointing down)
-    out_x: np.ndarray            # (3, n_x): the output node's displacement from x
-    out_accel_x: np.ndarray      # (3, n_x): its acceleration: out_x S, ...
-    out_accel_v: np.ndarray      # (3, n_x): out_x D
-    out_accel_load: np.ndarray   # (3, 3): out_x L
-    out_accel_head: np.ndarray   # (3, 3): out_x H
-    out_accel_gravity: np.ndarray  # (3,): out_x g M^-1 G
-    head_load: np.ndarray        # (3, 3): B's rows for p (the load the contact carries, with G_p)
-    head_gravity: np.ndarray     # (3,): g G's rows for p, N
-    head_stiffness: np.ndarray   # (3, 3): K's block for p (zero unless the structure is grounded)
-    static_load: np.ndarray      # (m, 3): eta at rest under a load F, Omega^-2 B_eta
-    static_gravity: np.ndarray   # (m,): and under gravity
-    head_inverse_mass_1_kg: float  # the largest row sum of |H| over p: the head's response to a force
-    velocity_rate_1_s: float     # the largest row sum of |D| over p's rows (the structure's damping)
+from .layout import (STRUCTURE_CONSTANT_COLUMN as CONSTANT_COLUMN, STRUCTURE_FIXED_SIZE,
+                     STRUCTURE_HEAD_FORCE_COLUMN as HEAD_FORCE_COLUMN, STRUCTURE_LOAD_COLUMN as LOAD_COLUMN)
 
 
 @inline_kernel
 def modes(structure):
     """m, the structure's modal coordinates."""
-    return structure.accel_x.shape[0] - 3
+    return (structure.shape[1] - STRUCTURE_FIXED_SIZE) // 2
+
+
+@inline_kernel
+def output_accel_row(m):
+    return 3 + m
+
+
+@inline_kernel
+def output_displacement_row(m):
+    return 6 + m
+
+
+@inline_kernel
+def head_row(m):
+    return 9 + m
+
+
+@inline_kernel
+def static_row(m):
+    return 12 + m
+
+
+@inline_kernel
+def scalars_row(m):
+    return 12 + 2 * m
 
 
 @inline_kernel
@@ -63,25 +74,52 @@ def v_index(i, m):
 
 
 @inline_kernel
-def acceleration(row, y, load, force, structure):
-    """x''_row from the state, the gait load (3, N) and the force on the head (3, N)."""
-    m = modes(structure)
-    s, d = structure.accel_x, structure.accel_v
-    acc = structure.accel_gravity[row]
-    for j in range(3 + m):
-        acc += s[row, j] * y[x_index(j, m)] + d[row, j] * y[v_index(j, m)]
+def _row_value(row, y, load, force, structure):
+    n = y.shape[0]
+    acc = structure[row, n + CONSTANT_COLUMN]
+    for j in range(n):
+        acc += structure[row, j] * y[j]
     for j in range(3):
-        acc += structure.accel_load[row, j] * load[j] + structure.accel_head[row, j] * force[j]
+        acc += structure[row, n + LOAD_COLUMN + j] * load[j] + structure[row, n + HEAD_FORCE_COLUMN + j] * force[j]
     return acc
 
 
 @inline_kernel
-def output_acceleration(row, y, load, force, structure):
-    """The output node's acceleration, component ``row``, from the same inputs."""
-    m = modes(structure)
-    acc = structure.out_accel_gravity[row]
-    for j in range(3 + m):
-        acc += structure.out_accel_x[row, j] * y[x_index(j, m)] + structure.out_accel_v[row, j] * y[v_index(j, m)]
-    for j in range(3):
-        acc += structure.out_accel_load[row, j] * load[j] + structure.out_accel_head[row, j] * force[j]
+def acceleration(i, y, load, force, structure):
+    """x''_i from the state, the gait load (3, N) and the force on the head (3, N)."""
+    return _row_value(i, y, load, force, structure)
+
+
+@inline_kernel
+def output_acceleration(i, y, load, force, structure):
+    """The output node's acceleration, component ``i``, from the same inputs."""
+    return _row_value(output_accel_row(modes(structure)) + i, y, load, force, structure)
+
+
+@inline_kernel
+def output_displacement(i, y, structure):
+    row = output_displacement_row(modes(structure)) + i
+    acc = 0.0
+    for j in range(y.shape[0]):
+        acc += structure[row, j] * y[j]
     return acc
+
+
+@inline_kernel
+def output_velocity(i, y, structure):
+    row = output_displacement_row(modes(structure)) + i
+    m = modes(structure)
+    acc = 0.0
+    for j in range(3 + m):
+        acc += structure[row, x_index(j, m)] * y[v_index(j, m)]
+    return acc
+
+
+@inline_kernel
+def head_inverse_mass(structure):
+    return structure[scalars_row(modes(structure)), 0]
+
+
+@inline_kernel
+def velocity_rate(structure):
+    return structure[scalars_row(modes(structure)), 1]

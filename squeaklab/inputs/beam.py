@@ -164,8 +164,10 @@ def beam_structure(stem, head_mass_kg: float) -> StructureModel:
     if stem.support == "bone":
         names.insert(1, "distal")
         node_dofs.insert(1, _reduced_dofs(keep, np.arange(3)))
+    positions = np.array([_reduced_dofs(keep, NODE_DOFS * i + np.arange(3)) for i in range(count)])
     return StructureModel(mass, stiffness, damping, head_dofs, femur_dofs, load_matrix, tuple(names),
-                          tuple(node_dofs), source=f"beam ({stem.material}, {stem.support})")
+                          tuple(node_dofs), source=f"beam ({stem.material}, {stem.support})",
+                          node_positions_m=nodes, position_dofs=positions)
 
 
 def _support_constraint(support: str, n_full: int, femur: np.ndarray) -> np.ndarray:

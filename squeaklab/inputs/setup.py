@@ -6,14 +6,11 @@ from __future__ import annotations
 import functools
 import sys
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Mapping
+from typing import Any, Mapping
 
 import numpy as np
 
 from ..base.errors import ParameterError
-
-if TYPE_CHECKING:
-    from ..core.structure import Structure
 from ..core import layout as L
 from .config import Config, resolve_config
 from .gait import Gait, gait_from_config
@@ -48,7 +45,7 @@ def min_step_s(t_end_s: float) -> float:
 class Setup:
     """A resolved config, its derived constants and the compiled core's input arrays: the
     parameter vector ``model`` (``layout`` MASS_KG ...), the body behind the head ``stem`` (None
-    for a rigid stem, the compliant stem's array, or a structure's ``core.structure.Structure``)
+    for a rigid stem, the compliant stem's array, or a structure's packed 2-D array, ``core.structure``)
     and the solver ``settings``; the gait (``gait``); and for a structure its ``reduction``
     (``inputs.structure.Reduction``: how its coordinates map to the physical ones).
 
@@ -59,7 +56,7 @@ class Setup:
     config: Config
     derived: Derived
     model: np.ndarray
-    stem: np.ndarray | Structure | None
+    stem: np.ndarray | None
     settings: np.ndarray
     given_gait: Gait | None = None
     reduction: Reduction | None = None
@@ -80,7 +77,8 @@ class Setup:
         frame): the load less the weight of what the contact supports (the head; the stem body of
         a compliant stem), or for a structure what it passes to the head, B_p F + g G_p."""
         if self.reduction is not None:
-            return load_N @ self.stem.head_load.T + self.stem.head_gravity
+            arrays = self.reduction.arrays
+            return load_N @ arrays.head_load.T + arrays.head_gravity
         weight = supported_mass_kg(self.config, self.derived) * self.config.gait.gravity_m_s2
         return load_N - np.array([0.0, 0.0, weight])
 
@@ -120,7 +118,7 @@ def _prepared(cfg: Config, gait: Gait | None, reduction: Reduction | None = None
     stem = stem_vector(cfg)
     if cfg.stem.model in STRUCTURE_MODELS:
         reduction = reduction or prepare_structure(cfg, derived.head_mass_kg)
-        stem = reduction.structure
+        stem = reduction.packed
     else:
         reduction = None
     return Setup(cfg, derived, model_vector(cfg, derived), stem, solver_settings(cfg), gait, reduction)

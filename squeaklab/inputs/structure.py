@@ -21,14 +21,11 @@ import io
 import math
 import zipfile
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import NamedTuple
 
 import numpy as np
 
 from ..base.errors import ConfigError, SqueaklabError
-
-if TYPE_CHECKING:
-    from ..core.structure import Structure
 
 MAX_STRUCTURE_BYTES = 64 * 2**20
 MAX_STRUCTURE_DOFS = 2000          # dense eigenproblems: 2000 DOFs take a few seconds
@@ -39,6 +36,7 @@ RIGID_MODE_FRACTION = 1e-5         # a free mode below this fraction of the high
 REQUIRED_ARRAYS = ("M", "K", "head_dofs", "load_dofs")
 OPTIONAL_ARRAYS = ("C", "load_matrix", "node_names", "node_dofs")
 FILE_FIELD = "stem.file"
+NO_HEAD_MOTION = 1e8               # an effective mass at the head above this x the total: the mode leaves it still
 
 
 @dataclass(frozen=True)
@@ -53,6 +51,10 @@ class StructureModel:
     node_names: tuple[str, ...] = ()      # named nodes (each three translations, node_dofs)
     node_dofs: tuple[tuple[int, int, int], ...] = ()
     source: str = ""
+    # a built beam's drawing (for figures; not part of the file format): node positions (k, 3),
+    # m, and the three DOFs of each node's translation
+    node_positions_m: np.ndarray | None = field(default=None, repr=False)
+    position_dofs: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def size(self) -> int:
@@ -227,11 +229,60 @@ def modal_damping(mass_kg: np.ndarray, stiffness_N_m: np.ndarray, damping_ratio:
     return weighted @ np.diag(2.0 * damping_ratio * omega) @ weighted.T
 
 
+class StructureArrays(NamedTuple):
+    """A reduced structure's matrices by name (x = [p, eta], n_x = 3 + m; y = [p, p', eta, eta'],
+    n = 6 + 2 m): what ``pack`` lays out for the core (``core.structure``)."""
+    accel_state: np.ndarray      # (n_x, n): x'' from y: -M^-1 K on x's entries, -M^-1 C on x''s
+    accel_load: np.ndarray       # (n_x, 3): M^-1 B
+    accel_head: np.ndarray       # (n_x, 3): M^-1 [I; 0]
+    accel_gravity: np.ndarray    # (n_x,): g M^-1 G, m/s^2
+    out_state: np.ndarray        # (3, n): the output node's displacement from y
+    head_load: np.ndarray        # (3, 3): B_p, the load the contact carries at rest
+    head_gravity: np.ndarray     # (3,): g G_p, N
+    head_stiffness: np.ndarray   # (3, 3): K_pp (zero unless the structure is grounded)
+    static_load: np.ndarray      # (m, 3): eta at rest under a load F, K_eta^-1 B_eta
+    static_gravity: np.ndarray   # (m,): and under gravity
+    head_inverse_mass_1_kg: float
+    velocity_rate_1_s: float
+
+
+def pack(arrays: StructureArrays) -> np.ndarray:
+    """The core's one square array of a structure (row and column layout: ``core.structure``)."""
+    from ..core import layout as L
+
+    m = arrays.static_load.shape[0]
+    n = 6 + 2 * m
+    size = L.STRUCTURE_FIXED_SIZE + 2 * m
+    packed = np.zeros((size, size))
+    out_x = arrays.out_state[:, np.r_[0:3, 6:6 + m]]
+
+    def x_rows(first, state, load, head, constant):
+        rows = slice(first, first + state.shape[0])
+        packed[rows, :n] = state
+        packed[rows, n + L.STRUCTURE_LOAD_COLUMN:n + L.STRUCTURE_LOAD_COLUMN + 3] = load
+        packed[rows, n + L.STRUCTURE_HEAD_FORCE_COLUMN:n + L.STRUCTURE_HEAD_FORCE_COLUMN + 3] = head
+        packed[rows, n + L.STRUCTURE_CONSTANT_COLUMN] = constant
+
+    x_rows(0, arrays.accel_state, arrays.accel_load, arrays.accel_head, arrays.accel_gravity)
+    x_rows(3 + m, out_x @ arrays.accel_state, out_x @ arrays.accel_load, out_x @ arrays.accel_head,
+           out_x @ arrays.accel_gravity)
+    packed[6 + m:9 + m, :n] = arrays.out_state
+    head = slice(9 + m, 12 + m)
+    packed[head, 0:3] = arrays.head_load
+    packed[head, L.STRUCTURE_HEAD_GRAVITY_COLUMN] = arrays.head_gravity
+    packed[head, L.STRUCTURE_HEAD_STIFFNESS_COLUMN:L.STRUCTURE_HEAD_STIFFNESS_COLUMN + 3] = arrays.head_stiffness
+    packed[12 + m:12 + 2 * m, 0:3] = arrays.static_load
+    packed[12 + m:12 + 2 * m, L.STRUCTURE_STATIC_GRAVITY_COLUMN] = arrays.static_gravity
+    packed[12 + 2 * m, 0:2] = arrays.head_inverse_mass_1_kg, arrays.velocity_rate_1_s
+    return packed
+
+
 @dataclass(frozen=True)
 class Reduction:
-    """A structure reduced for the core: ``structure`` (the compiled Structure) and what the
-    friendly layer needs to read a result or a mode back in physical terms."""
-    structure: Structure                # compiled: core.structure.Structure
+    """A structure reduced for the core: its matrices (``arrays``; ``packed`` is what the core
+    takes) and what the friendly layer needs to read a result or a mode back in physical terms."""
+    arrays: StructureArrays
+    packed: np.ndarray
     transform: np.ndarray              # (n, 3 + m): q = T x, x = [p, eta]
     reduced_mass_kg: np.ndarray        # (3 + m, 3 + m): T^T M T with the head
     mode_frequencies_Hz: np.ndarray    # (m,): the kept modes with the head held
@@ -254,12 +305,10 @@ class Reduction:
 def reduce(model: StructureModel, head_mass_kg: float, gravity_m_s2: float, damping_ratio: float,
            cutoff_Hz: float, output_node: str) -> Reduction:
     """Craig-Bampton: q = [I; Psi] p + [0; Phi] eta, Psi = -K_rr^-1 K_rh (the static response to
-    the head's motion) and Phi the modes of (K_rr, M_rr) below ``cutoff_Hz``, each scaled to a
-    largest entry of 1 (eta is in the units of q, metres for a translation). Then the core's
+    the head's motion) and Phi the modes of (K_rr, M_rr) below ``cutoff_Hz`` (modal mass: the mass a
+    head translation carries, so eta is about a mass-weighted displacement in metres). Then the core's
     x'' = M^-1 (-K x - C x' + B F + g G + [F_head; 0]) in these coordinates."""
     from scipy.linalg import eigh
-
-    from ..core.structure import Structure      # numba, only once a structure is used
 
     nodes = model.nodes()
     if output_node not in nodes:
@@ -275,9 +324,14 @@ def reduce(model: StructureModel, head_mass_kg: float, gravity_m_s2: float, damp
     frequencies = np.sqrt(np.clip(values, 0.0, None)) / (2 * math.pi)
     kept = frequencies <= cutoff_Hz
     phi, frequencies = phi[:, kept], frequencies[kept]
-    if phi.size:
-        phi = phi / phi[np.argmax(np.abs(phi), axis=0), np.arange(phi.shape[1])]
     m = phi.shape[1]
+    # each mode scaled to a modal mass of what a head translation carries (the whole structure,
+    # when it is free): eta is then about the mass-weighted displacement, metres, so the position
+    # tolerance means for it what it means for the head
+    carried = np.r_[np.eye(3)[2], psi[:, 2]]
+    order = np.r_[head, rest]
+    carried_kg = float(carried @ mass[np.ix_(order, order)] @ carried)
+    phi = phi * math.sqrt(carried_kg)
     transform = np.zeros((model.size, 3 + m))
     transform[head, [0, 1, 2]] = 1.0
     transform[np.ix_(rest, [0, 1, 2])] = psi
@@ -292,19 +346,21 @@ def reduce(model: StructureModel, head_mass_kg: float, gravity_m_s2: float, damp
     inverse = np.linalg.inv(m_hat)
     accel_x, accel_v = -inverse @ k_hat, -inverse @ c_hat
     accel_load, accel_head, accel_gravity = inverse @ b_hat, inverse[:, :3].copy(), inverse @ g_hat
+    positions, velocities = np.r_[0:3, 6:6 + m], np.r_[3:6, 6 + m:6 + 2 * m]
+    accel_state = np.zeros((3 + m, 6 + 2 * m))
+    accel_state[:, positions], accel_state[:, velocities] = accel_x, accel_v
     out_x = transform[list(nodes[output_node]), :]
+    out_state = np.zeros((3, 6 + 2 * m))
+    out_state[:, positions] = out_x
     modal_stiffness = np.diag(k_hat)[3:]
-    structure = Structure(
-        accel_x=accel_x, accel_v=accel_v, accel_load=accel_load, accel_head=accel_head,
-        accel_gravity=accel_gravity, out_x=out_x, out_accel_x=out_x @ accel_x, out_accel_v=out_x @ accel_v,
-        out_accel_load=out_x @ accel_load, out_accel_head=out_x @ accel_head,
-        out_accel_gravity=out_x @ accel_gravity, head_load=b_hat[:3].copy(), head_gravity=g_hat[:3].copy(),
+    arrays = StructureArrays(
+        accel_state=accel_state, accel_load=accel_load, accel_head=accel_head, accel_gravity=accel_gravity,
+        out_state=out_state, head_load=b_hat[:3].copy(), head_gravity=g_hat[:3].copy(),
         head_stiffness=k_hat[:3, :3].copy(), static_load=b_hat[3:] / modal_stiffness[:, None],
         static_gravity=g_hat[3:] / modal_stiffness,
         head_inverse_mass_1_kg=float(np.max(np.sum(np.abs(accel_head[:3]), axis=1))),
         velocity_rate_1_s=float(np.max(np.sum(np.abs(accel_v[:3]), axis=1))))
-    structure = Structure(*(np.ascontiguousarray(v) if isinstance(v, np.ndarray) else v for v in structure))
-    return Reduction(structure, transform, m_hat, frequencies, int(np.count_nonzero(~kept)), output_node,
+    return Reduction(arrays, pack(arrays), transform, m_hat, frequencies, int(np.count_nonzero(~kept)), output_node,
                      head_mass_kg, model)
 
 
@@ -341,7 +397,9 @@ def free_modes(model: StructureModel, head_mass_kg: float) -> FreeModes:
         shapes[:, rigid] = turned / np.sqrt(np.einsum("ik,ij,jk->k", turned, mass, turned))
     head_shape = shapes[head]                       # (3, k)
     with np.errstate(divide="ignore"):
-        effective = np.where(np.abs(head_shape) > 1e-12 * np.max(np.abs(head_shape)), 1.0 / head_shape ** 2, np.inf)
+        effective = 1.0 / head_shape ** 2
+    # a mode that moves the head along an axis less than its rounding error does not at all
+    effective[effective > NO_HEAD_MOTION * np.trace(mass)] = np.inf
     return FreeModes(omega / (2 * math.pi), rigid, effective.T, shapes)
 
 

@@ -163,11 +163,9 @@ def body_view(setup: Setup) -> BodyView:
     head = setup.derived.head_mass_kg
     if setup.reduction is not None:
         reduction = setup.reduction
-        positions, velocities = reduction.state_of_x()
+        _, velocities = reduction.state_of_x()
         size = 6 + 2 * reduction.modes
-        stem_position = np.zeros((3, size))
-        stem_position[:, positions] = setup.stem.out_x
-        return BodyView(size, velocities, reduction.reduced_mass_kg, stem_position)
+        return BodyView(size, velocities, reduction.reduced_mass_kg, reduction.arrays.out_state)
     if setup.stem is None:
         return BodyView(L.N_Y_RIGID, np.arange(3, 6), head * np.eye(3), None)
     stem_position = np.zeros((3, L.N_Y_COMPLIANT))

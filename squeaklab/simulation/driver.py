@@ -113,7 +113,7 @@ def _stem_start(setup: Setup, t0: float, head_position: np.ndarray, position, ve
                                      "'beam' or 'matrices'; this run's is 'rigid')")
         return None, None
     if setup.reduction is not None:
-        structure, modes = setup.stem, setup.reduction.modes
+        structure, modes = setup.reduction.arrays, setup.reduction.modes
         rest = structure.static_load @ setup.gait.load_cup_N(t0) + structure.static_gravity
         return (_modal("initial_stem_position_m", position, modes, rest),
                 _modal("initial_stem_velocity_m_s", velocity, modes, np.zeros(modes)))
