@@ -32,7 +32,8 @@ SET_OPTION = typer.Option([], "--set", "-s", metavar="SECTION.KEY=VALUE",
 OVERWRITE_OPTION = typer.Option(False, "--overwrite", metavar="", help="Replace an existing output.")
 QUIET_OPTION = typer.Option(False, "--quiet", "-q", metavar="", help="No progress (the result line stays).")
 BODY_OPTION = typer.Option("head", "--body", metavar="head|stem",
-                           help="Whose vibration: the head's, or the stem body's (a run with stem.model = compliant).")
+                           help="Whose vibration: the head's, or the stem's (the compliant stem body, or a "
+                                "structure's stem.output_node: by default where the load acts).")
 
 
 def _plain_argument_help() -> None:
@@ -228,6 +229,25 @@ def stability_command(
     path, lines = stability_report(source, overrides=overrides, out=out, points=points, run_path=run_path,
                                    critical_friction=critical_friction, target_static_friction=target_static_friction,
                                    modes_at_s=modes_at_s, overwrite=overwrite)
+    for line in lines:
+        _say(line)
+    _say(f"wrote {path}/ ({', '.join(sorted(p.name for p in path.iterdir()))})")
+
+
+@app.command("structure")
+def structure_command(
+    source: Optional[Path] = CONFIG_OPTION,
+    overrides: List[str] = SET_OPTION,
+    out: str = typer.Option("squeaklab-structure", "--out", "-o", metavar="DIR",
+                            help="Output folder: structure_modes.csv, structure_modes.png, structure.npz, "
+                                 "structure.json."),
+    overwrite: bool = OVERWRITE_OPTION,
+) -> None:
+    """The stem's structure (stem.model = beam or matrices): its own modes with the head on,
+    their shapes, and its matrices as a file to edit and feed back in (stem.file)."""
+    from squeaklab.report.structure_report import structure_report
+
+    path, lines = structure_report(source, overrides=overrides, out=out, overwrite=overwrite)
     for line in lines:
         _say(line)
     _say(f"wrote {path}/ ({', '.join(sorted(p.name for p in path.iterdir()))})")

@@ -142,11 +142,14 @@ def test_beam_defaults_make_a_structure_with_a_load_path_and_three_rigid_transla
     assert reduction.modes > 0 and np.all(reduction.mode_frequencies_Hz <= setup.config.stem.mode_cutoff_Hz)
     modes = free_modes(reduction.model, setup.derived.head_mass_kg)
     assert np.count_nonzero(modes.rigid) == 3
-    # a rigid translation carries everything: its effective mass at the head is the whole structure's
-    total = setup.derived.head_mass_kg + np.trace(reduction.model.mass_kg[np.ix_(*[list(reduction.model.head_dofs)] * 2)])
-    total_kg = reduction.reduced_mass_kg[0, 0]
+    # a rigid translation carries everything: its effective mass at the head is the femur, the
+    # metal of neck and shaft (density x volume) and the head
+    stem = setup.config.stem
+    metal_m3 = sum(section(d)[0] * length for d, length in ((stem.neck_diameter_m, stem.neck_length_m),
+                                                          (stem.shaft_diameter_m, stem.shaft_length_m)))
+    total_kg = stem.femur_mass_kg + stem.density_kg_m3 * metal_m3 + setup.derived.head_mass_kg
     assert np.allclose(np.diag(modes.effective_mass_kg[modes.rigid]), total_kg, rtol=1e-9)
-    assert total_kg > total
+    assert reduction.reduced_mass_kg[0, 0] == pytest.approx(total_kg, rel=1e-9)
     # at rest the structure passes the whole load to the head (a free structure)
     assert np.allclose(setup.reduction.arrays.head_load, np.eye(3), atol=1e-9)
 
@@ -299,3 +302,73 @@ def test_structure_errors_on_the_command_line(tmp_path):
     assert_one_line_error(run_cli("simulate", "--set", "stem.model=beam", "--set", "stem.output_node=knee",
                                   "-o", tmp_path / "r.npz"), "stem.output_node = 'knee': must be one of head, load")
     assert not (tmp_path / "r.npz").exists()
+
+
+def test_the_structure_command_writes_modes_a_figure_and_matrices_that_read_back(tmp_path):
+    import csv
+    import json
+
+    out = tmp_path / "structure"
+    result = run_cli("structure", "--set", "stem.model=beam", "--set", "stem.support=clamped",
+                     "--set", "stem.tissue_stiffness_N_m=1e5", "--out", out)
+    assert result.exit_code == 0, result.output
+    assert {p.name for p in out.iterdir()} == {"structure_modes.csv", "structure_modes.png", "structure.npz",
+                                              "structure.json"}
+    rows = list(csv.DictReader((out / "structure_modes.csv").open()))
+    summary = json.loads((out / "structure.json").read_text())
+    # the tissue holds the femur: nothing moves rigidly
+    assert summary["rigid_body_modes"] == 0 and all(row["kind"] == "elastic" for row in rows)
+    frequencies = np.array([float(row["frequency_Hz"]) for row in rows])
+    assert np.all(np.diff(frequencies) >= 0)
+    # mass-normalized modes are complete: sum_k phi_hk^2 = (M^-1)_hh, so the inverse effective
+    # masses at the head add up to the head's entry of the inverse mass matrix (head included)
+    model = read_structure(out / "structure.npz")
+    mass = model.mass_kg.copy()
+    head = list(model.head_dofs)
+    mass[head, head] += summary["head_mass_kg"]
+    inverse = np.linalg.inv(mass)
+    for axis, name in enumerate("xyz"):
+        effective = np.array([float(row[f"effective_mass_{name}_kg"]) for row in rows])
+        assert np.sum(1.0 / effective) == pytest.approx(inverse[head[axis], head[axis]], rel=1e-5)  # 6 digits in the CSV
+    # fed back in, the file is the same structure
+    again = free_modes(model, summary["head_mass_kg"])
+    assert np.allclose(again.frequency_Hz, frequencies, rtol=1e-5)
+    # and the command does not overwrite what it wrote without being asked
+    assert_one_line_error(run_cli("structure", "--set", "stem.model=beam", "--out", out), "exists")
+
+
+def test_the_structure_command_refuses_a_rigid_stem(tmp_path):
+    assert_one_line_error(run_cli("structure", "--out", tmp_path / "s"), "stem.model")
+    assert not (tmp_path / "s").exists()
+
+
+# --- sweeps over the stem's drawing ---------------------------------------------------------------
+
+def test_a_sweep_over_the_shaft_length_and_the_alloy_is_one_onset_per_stem(tmp_path):
+    import pandas
+    from squeaklab.sweep import CriticalSearch, build_spec, run_sweep
+
+    base = ["stem.model=beam", "stem.support=clamped", "friction.law=coulomb", "stem.mode_cutoff_Hz=10000"]
+    params = ["stem.shaft_length_m=0.09,0.13", "stem.material=titanium,cobalt_chrome"]
+    run_sweep(build_spec(overrides=base, params=params), tmp_path / "stems", executor="serial",
+              critical=CriticalSearch(0.05, 0.6, 0.01))
+    frame = pandas.read_csv(tmp_path / "stems" / "summary.csv")
+    assert len(frame) == 4 and set(frame["status"]) == {"found"}
+    for _, row in frame.iterrows():
+        direct = critical_friction(overrides=base + [f"stem.shaft_length_m={row['stem.shaft_length_m']}",
+                                                     f"stem.material={row['stem.material']}"],
+                                   search=(0.05, 0.6), tolerance=0.01)
+        assert row["critical_friction"] == pytest.approx(direct.value, abs=1e-12)
+    # the alloy's modulus and density follow the swept name (derived values follow swept keys)
+    assert len(set(frame["critical_friction"])) > 1
+
+
+def test_a_structure_files_content_is_part_of_a_designs_identity(tmp_path, two_body):
+    from squeaklab.sweep.spec import config_hash
+
+    path = tmp_path / "edited.npz"
+    path.write_bytes(two_body.read_bytes())
+    before = config_hash(resolve_config(overrides=as_matrices(path)))
+    arrays = dict(np.load(two_body))
+    save(path, **{**arrays, "K": 2 * arrays["K"]})
+    assert config_hash(resolve_config(overrides=as_matrices(path))) != before

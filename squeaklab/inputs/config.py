@@ -14,6 +14,7 @@ a 400-digit integer) is refused before anything is computed. The ranges are gene
 from __future__ import annotations
 
 import difflib
+import hashlib
 import math
 import numbers
 import tomllib
@@ -372,14 +373,27 @@ class _ConfigBase:
     def identity(self) -> dict:
         """The part that determines the result (no run-only sections, and no [stem] while the
         stem is rigid, where its keys do nothing): what sweeps hash."""
-        return {s: getattr(self, s).as_dict() for s in SECTIONS if s not in RUN_ONLY_SECTIONS
-                and not (s == "stem" and self.stem.model == "rigid")}
+        identity = {s: getattr(self, s).as_dict() for s in SECTIONS if s not in RUN_ONLY_SECTIONS
+                    and not (s == "stem" and self.stem.model == "rigid")}
+        # a file's name is not its content: an edited gait or structure file is another design
+        for key, path, used in (("gait.file", self.gait.file, bool(self.gait.file)),
+                                ("stem.file", self.stem.file, self.stem.model == "matrices")):
+            if used:
+                identity[f"{key}_sha256"] = _file_digest(path)
+        return identity
 
     def with_values(self, changes: Mapping[str, Any]) -> "Config":
         """This config with some ``section.key`` values changed, validated again. Values that
         were derived (material properties, the solid-head mass) are kept as they are: to have
         them follow a changed key, resolve the raw config with it instead (sweeps do)."""
         return resolve_config(self.as_dict(), dict(changes))
+
+
+def _file_digest(path: str) -> str:
+    try:
+        return hashlib.sha256(Path(path).expanduser().read_bytes()).hexdigest()
+    except OSError:
+        return "unreadable"        # the run itself says why, in its own words
 
 
 Config = make_dataclass("Config", [(s, SECTION_CLASSES[s]) for s in SECTIONS], bases=(_ConfigBase,),
