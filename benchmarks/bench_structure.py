@@ -3,9 +3,11 @@
     python benchmarks/bench_structure.py
 
 1. the default cycle with the compliant two-body stem and with the default beam stem reduced to
-   10 coordinates (head + 7 fixed-interface modes, ``stem.mode_cutoff_Hz = 24000``), side by side
-   for each method (target: the structure <= 2x the compliant time, per method);
-2. the 500-point stability map with that structure (target <= 0.5 s) and with the compliant stem.
+   about 10 coordinates, side by side for each method (target: the structure <= 2x the compliant
+   time, per method). The default beam has no 10-coordinate reduction (its modes with the head
+   held come 6 up to 23 kHz, then a pair at 23.8 kHz), so it runs at 9 (cutoff 20 kHz) and at 11
+   (cutoff 24 kHz);
+2. the 500-point stability map with each (target <= 0.5 s) and with the compliant stem.
 
 Each figure is the best of a few runs in this process, after a short run that loads the compiled
 kernels, so the figures are integration (or map) time, not compile time.
@@ -16,7 +18,8 @@ import squeaklab
 from squeaklab.inputs.setup import prepare
 
 COMPLIANT = ["stem.model=compliant"]
-STRUCTURE = ["stem.model=beam", "stem.mode_cutoff_Hz=24000"]
+STRUCTURES = {"9": ["stem.model=beam", "stem.mode_cutoff_Hz=20000"],
+              "11": ["stem.model=beam", "stem.mode_cutoff_Hz=24000"]}
 METHODS = ("rkf45", "rosenbrock", "auto")
 
 
@@ -37,20 +40,27 @@ def best_map_s(overrides: list[str], repeats: int = 5) -> float:
 
 
 def main() -> None:
-    reduction = prepare(overrides=STRUCTURE).reduction
-    print(f"structure: default beam stem, {reduction.model.mass_kg.shape[0]} DOF reduced to "
-          f"{3 + reduction.modes} coordinates (head + {reduction.modes} modes up to "
-          f"{max(reduction.mode_frequencies_Hz):.0f} Hz)")
-    print(f"{'method':11s} {'compliant':>22s} {'structure':>22s} {'ratio':>7s}")
+    for overrides in STRUCTURES.values():
+        reduction = prepare(overrides=overrides).reduction
+        print(f"structure: default beam stem, {reduction.model.mass_kg.shape[0]} DOF reduced to "
+              f"{3 + reduction.modes} coordinates (head + {reduction.modes} modes up to "
+              f"{max(reduction.mode_frequencies_Hz):.0f} Hz)")
+    print(f"{'method':11s} {'compliant':>22s} " + " ".join(f"{size + ' coordinates':>30s}" for size in STRUCTURES))
     for method in METHODS:
-        figures = []
-        for overrides in (COMPLIANT, STRUCTURE):
+        line = f"{method:11s} "
+        compliant_s = None
+        for overrides in (COMPLIANT, *STRUCTURES.values()):
             md = best_run(overrides + [f"solver.method={method}"]).metadata
-            figures.append((md["wall_time_s"], md["accepted_steps"]))
-        (compliant_s, compliant_steps), (structure_s, structure_steps) = figures
-        print(f"{method:11s} {compliant_s:7.2f} s {compliant_steps:>9,} steps "
-              f"{structure_s:7.2f} s {structure_steps:>9,} steps {structure_s / compliant_s:6.2f}x (target <= 2x)")
-    for label, overrides in (("compliant stem", COMPLIANT), ("10-coordinate structure", STRUCTURE)):
+            wall_s, steps = md["wall_time_s"], md["accepted_steps"]
+            line += f"{wall_s:7.2f} s {steps:>9,} steps"
+            if compliant_s is None:
+                compliant_s = wall_s
+            else:
+                line += f" {wall_s / compliant_s:5.2f}x"
+            line += "  "
+        print(line + "(target <= 2x)")
+    for label, overrides in (("compliant stem", COMPLIANT),
+                             *((f"{size}-coordinate structure", o) for size, o in STRUCTURES.items())):
         print(f"500-point stability map, {label}: {1e3 * best_map_s(overrides):.0f} ms (target <= 500 ms)")
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 import os
 import signal
 import sys
+import time
 from pathlib import Path
 from typing import List, Optional
 
@@ -251,6 +252,24 @@ def structure_command(
     for line in lines:
         _say(line)
     _say(f"wrote {path}/ ({', '.join(sorted(p.name for p in path.iterdir()))})")
+
+
+@app.command("compile")
+def compile_command(
+    jobs: int = typer.Option(0, "--jobs", "-j", min=0, metavar="N",
+                             help="Variants compiled side by side (0: one per core)."),
+    quiet: bool = QUIET_OPTION,
+) -> None:
+    """Compile every variant of the core once (each method with a rigid, a compliant and a
+    structure stem, the stability map's and the analysis' kernels), so that every later run
+    starts from the cache: for a cluster image, a CI cache or before a sweep."""
+    from squeaklab.sweep.warmup import compile_all
+
+    start = time.perf_counter()
+    compiled = compile_all(jobs or None, progress=_progress("compile", quiet, unit="variants"))
+    for variant in compiled:
+        _say(f"{variant.method:10s} {variant.body + ' stem':15s} {variant.seconds:5.1f} s")
+    _say(f"compiled {len(compiled)} variants in {time.perf_counter() - start:.1f} s")
 
 
 @app.command("sweep")

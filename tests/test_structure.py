@@ -136,6 +136,14 @@ def test_a_clamped_beam_is_the_cantilever_with_the_head_as_tip_mass():
     assert errors[0][0] > errors[1][0] > errors[2][0] > errors[3][0]        # converges
 
 
+def test_the_default_beams_modes_converge_with_its_elements():
+    """Ten elements (the default) are within 1 % of eighty on the first four head-held modes;
+    eighty, whose rotations carry little inertia, pass the mass check (it scales the diagonal)."""
+    fine, default = (prepare(overrides=["stem.model=beam", f"stem.elements={e}"]).reduction.mode_frequencies_Hz[:4]
+                     for e in (80, 10))
+    assert np.all(np.abs(default / fine - 1) < 1e-2)
+
+
 def test_beam_defaults_make_a_structure_with_a_load_path_and_three_rigid_translations():
     setup = prepare(overrides=["stem.model=beam"])
     reduction = setup.reduction

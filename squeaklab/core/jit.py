@@ -90,8 +90,8 @@ def body_operation(prototype):
     """An operation of the model whose code depends on the body behind the head, resolved from
     the type of its ``stem`` argument when compiled (None: a rigid stem; the compliant stem's
     1-D array; a structure's packed 2-D array, ``structure``), so each compiled kernel holds one
-    body's code. The
-    kinds register with ``for_body``; in plain Python the call goes by the value's kind."""
+    body's code. The kinds register with ``for_body``; in plain Python the call goes by the
+    value's kind."""
     import inspect
 
     position = list(inspect.signature(prototype).parameters).index("stem")

@@ -199,17 +199,29 @@ def check_structure(model: StructureModel, head_mass_kg: float) -> None:
     if k_values[0] < -SEMIDEFINITE_TOLERANCE * max(k_values[-1], 0.0):
         raise _refuse(f"K is not positive semi-definite: an eigenvalue of {k_values[0]:.3g} N/m "
                       f"(largest {k_values[-1]:.3g})", source)
-    m_values = np.linalg.eigvalsh(with_head(model.mass_kg, model.head_dofs, head_mass_kg))
-    if m_values[0] <= DEFINITE_TOLERANCE * m_values[-1]:
-        raise _refuse(f"M with the head's {head_mass_kg:g} kg is not positive definite: an eigenvalue of "
-                      f"{m_values[0]:.3g} kg (largest {m_values[-1]:.3g}); every degree of freedom needs mass",
+    # definiteness on the matrices scaled to a unit diagonal: the DOFs mix units (kg and kg m^2,
+    # N/m and N m/rad), and a fine beam's rotations carry little inertia without lacking it
+    m_smallest = _smallest_scaled_eigenvalue(with_head(model.mass_kg, model.head_dofs, head_mass_kg))
+    if m_smallest <= DEFINITE_TOLERANCE:
+        raise _refuse(f"M with the head's {head_mass_kg:g} kg is not positive definite (smallest eigenvalue "
+                      f"{m_smallest:.3g} of M scaled to a unit diagonal); every degree of freedom needs mass",
                       source)
     rest = _interior(model)
-    k_rest = np.linalg.eigvalsh(model.stiffness_N_m[np.ix_(rest, rest)])
-    if k_rest[0] <= DEFINITE_TOLERANCE * k_rest[-1]:
+    k_smallest = _smallest_scaled_eigenvalue(model.stiffness_N_m[np.ix_(rest, rest)])
+    if k_smallest <= DEFINITE_TOLERANCE:
         raise _refuse("K without the head's rows and columns is singular (smallest eigenvalue "
-                      f"{k_rest[0]:.3g} of {k_rest[-1]:.3g}): with the head held, part of the structure can "
+                      f"{k_smallest:.3g} scaled to a unit diagonal): with the head held, part of the structure can "
                       "still move freely, so there is no load path to the head", source)
+
+
+def _smallest_scaled_eigenvalue(matrix: np.ndarray) -> float:
+    """The smallest eigenvalue of D^-1/2 A D^-1/2 (D = diag A; 0 when a diagonal entry is not
+    positive, which no definite matrix has)."""
+    diagonal = np.diag(matrix)
+    if np.any(diagonal <= 0.0):
+        return 0.0
+    scale = 1.0 / np.sqrt(diagonal)
+    return float(np.linalg.eigvalsh(matrix * scale[:, None] * scale[None, :])[0])
 
 
 def _interior(model: StructureModel) -> np.ndarray:
