@@ -2,7 +2,9 @@
 
     python benchmarks/bench_analyze.py
 
-Each report is made by a fresh ``squeaklab analyze`` process (as a user would run it);
+Each report is made by a fresh ``squeaklab analyze`` process (as a user would run it), after
+one that fills the compile and page caches; then, in this process, the analysis and each
+figure of the 1-cycle report drawn one after the other (the report draws them on 2 workers);
 peak RSS is the largest of the process and its figure renderers (forked; they share the
 parent's pages, so the total in use is less than their sum). Targets: 1 cycle in <= 3 s
 and <= 400 MB; memory growing by <= 150 MB per simulated second.
@@ -46,6 +48,32 @@ def main() -> None:
         growth = (max(results[3][1:]) - max(results[1][1:])) / 2.0
         print(f"memory growth: {growth:.0f} MiB per simulated second (target <= 150)")
         print("targets: 1 cycle in <= 3 s and <= 400 MB")
+        figure_times(os.path.join(folder, "run1.npz"))
+
+
+def figure_times(run_path: str) -> None:
+    from pathlib import Path
+
+    from squeaklab.analysis.run_analysis import analyze_run
+    from squeaklab.report import run_report
+    from squeaklab.report.style import write_png
+    from squeaklab.simulation.result import load_result
+
+    run = load_result(run_path)
+    analyze_run(run)                                   # lazy imports and kernels loaded
+    start = time.perf_counter()
+    analysis = analyze_run(run)
+    print(f"analyze_run (warm, in process): {time.perf_counter() - start:.2f} s")
+    keys = [key for key, _ in run_report.RUN_FIGURES]
+    with tempfile.TemporaryDirectory() as folder:
+        write_png(lambda: run_report._run_figure(keys[0], analysis), Path(folder) / "warm.png")   # fonts, caches
+        times = {}
+        for key in keys:
+            start = time.perf_counter()
+            write_png(lambda: run_report._run_figure(key, analysis), Path(folder) / f"{key}.png")
+            times[key] = time.perf_counter() - start
+    print("figures, one after the other: " + ", ".join(f"{key} {t:.2f} s" for key, t in times.items())
+          + f"; total {sum(times.values()):.2f} s")
 
 
 if __name__ == "__main__":

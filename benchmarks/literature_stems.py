@@ -37,7 +37,7 @@ def main() -> None:
     for label, overrides in STEMS.items():
         base = ["stem.model=beam", *overrides]
         start = time.perf_counter()
-        onset = critical_friction(overrides=base + ["friction.law=coulomb"], search=(0.02, 0.8), tolerance=0.002)
+        onset = critical_friction(overrides=base + ["friction.law=coulomb"], search=(0.02, 0.8))
         run = squeaklab.simulate(overrides=base)
         row = squeaklab.squeak_summary(run).row().as_dict()
         print(f"{label:28s} {onset.value if onset.value is not None else float('nan'):13.3f} "

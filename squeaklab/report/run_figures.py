@@ -18,6 +18,7 @@ UM = 1e6
 MM = 1e3
 ENVELOPE_BINS = 1500
 MAX_PATH_POINTS = 12_000
+PATH_COLOR_STEPS = 300
 SETTLING = {"color": "0.82", "lw": 0, "zorder": 0}
 PHASE_COLORS = {"stance": "tab:red", "swing": "tab:blue", "whole": "tab:purple"}
 STICK_COLORS = {"stick": "tab:red", "stick-slip": "tab:orange", "slip": "tab:green"}
@@ -368,11 +369,15 @@ def trajectory(a):
     n_rows = 1 + len(a.at_s)
     fig, ax = subplots(n_rows, 3, figsize=(12.6, 3.6 * n_rows), squeeze=False)
     lines = None
+    # colored by the time in the gait, so the paths of stance and of swing tell apart: in
+    # PATH_COLOR_STEPS polylines of one color each (a segment per point costs a path object
+    # each and looks no different at 1/300 of the gait per color)
+    chunk = max(1, -(-(len(p) - 1) // PATH_COLOR_STEPS))
+    starts = np.arange(0, len(p) - 1, chunk)
     for col, (i, j, ni, nj) in enumerate(planes):
-        # colored by the time in the gait: the path of stance and of swing tell apart
-        segments = np.stack([p[:-1][:, [i, j]], p[1:][:, [i, j]]], axis=1)
-        lines = LineCollection(segments, cmap="viridis", linewidths=0.4)
-        lines.set_array(0.5 * (t[:-1] + t[1:]))
+        polylines = [p[k:k + chunk + 1][:, [i, j]] for k in starts]
+        lines = LineCollection(polylines, cmap="viridis", linewidths=0.4)
+        lines.set_array(np.array([t[min(k + chunk // 2, len(t) - 1)] for k in starts]))
         ax[0, col].add_collection(lines)
         ax[0, col].autoscale_view()
         ax[0, col].set_title(f"head center, {ni}–{nj} plane, settled contact")
@@ -383,6 +388,10 @@ def trajectory(a):
         for row in range(n_rows):
             ax[row, col].set_xlabel(f"{ni} (µm)")
             ax[row, col].set_ylabel(f"{nj} (µm)")
+            # a path's shape is only true at equal scales; plain tick values (an offset such as
+            # +5.286e1 would sit on the title)
+            ax[row, col].set_aspect("equal", adjustable="datalim")
+            ax[row, col].ticklabel_format(useOffset=False)
     fig.subplots_adjust(left=0.07, right=0.92, bottom=0.07, top=0.95, hspace=0.42, wspace=0.33)
     _colorbar(fig, lines, ax[0], "time in the gait (s)")
     return fig
