@@ -360,6 +360,15 @@ def _interrupt(signum, frame):
     raise Interrupted(signal.Signals(signum).name, SIGNAL_EXIT[signum])
 
 
+def _usage_hint(arguments: list[str]) -> str:
+    """What a usage error most likely means: a --set given as two words."""
+    for i, (option, key) in enumerate(zip(arguments, arguments[1:])):
+        if option in ("--set", "-s") and "=" not in key:
+            value = arguments[i + 2] if i + 2 < len(arguments) else "VALUE"
+            return f"; {option} takes KEY=VALUE as one word: {option} {key}={value}"
+    return ""
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line on ``argv``; returns the exit code."""
     from squeaklab.base.errors import Interrupted, SqueaklabError
@@ -372,7 +381,7 @@ def main(argv: list[str] | None = None) -> int:
     except typer.Exit as exc:
         return exc.exit_code
     except typer.TyperException as exc:       # usage errors: unknown option, bad value, ...
-        typer.echo(f"error: {_one_line(exc.format_message())}", err=True)
+        typer.echo(f"error: {_one_line(exc.format_message())}{_usage_hint(arguments)}", err=True)
         return exc.exit_code
     except SqueaklabError as exc:
         typer.echo(f"error: {exc.for_cli(flags_of(_command_name(arguments)))}", err=True)
@@ -380,7 +389,9 @@ def main(argv: list[str] | None = None) -> int:
     except (Interrupted, KeyboardInterrupt) as exc:
         name, code = ((exc.signal_name, exc.exit_code) if isinstance(exc, Interrupted)
                       else ("SIGINT", 130))
-        typer.echo(f"\nerror: interrupted by {name}; partly written outputs were removed", err=True)
+        resume = ("; the finished cases are kept: the same command again resumes the sweep"
+                  if _command_name(arguments) == "sweep" else "")
+        typer.echo(f"\nerror: interrupted by {name}; partly written outputs were removed{resume}", err=True)
         return code
     except MemoryError:
         typer.echo("error: out of memory; lower solver.sample_rate_Hz, gait.cycles or the number of "

@@ -396,11 +396,14 @@ def test_progress_reports_running_cases_and_how_far_they_are(tmp_path):
     run and how much of their simulated time is done (which only grows)."""
     notes = []
     # whole 1 s cycles with the explicit reference method: ~3 s each, so progress is heard while they run
-    spec = build_spec(overrides=["solver.method=rkf45"], params=["implant.head_radius_m=0.014,0.016"])
+    spec = build_spec(overrides=["solver.method=rkf45"], params=["implant.head_radius_m=0.014,0.016,0.018"])
     run_sweep(spec, tmp_path / "progress", executor="process", workers=2,
               progress=lambda done, total, note: notes.append((done, total, note)))
     running = [(done, note) for done, _, note in notes if "running" in note]
     assert running and any("simulated on average" in note for _, note in running)
+    # what runs is counted, never more than the workers; the third case waits for one
+    assert all(int(note.split(" case(s) running")[0]) <= 2 for _, note in running)
+    assert any("1 waiting for a worker" in note for _, note in running)
     dones = [done for done, _, _ in notes]
-    assert dones == sorted(dones) and notes[-1][0] == notes[-1][1] == 2
+    assert dones == sorted(dones) and notes[-1][0] == notes[-1][1] == 3
     assert not list((tmp_path / "progress" / "cases").glob(".running-*"))

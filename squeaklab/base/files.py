@@ -43,8 +43,9 @@ _EXISTS = f"exists; pass {name('overwrite=True')} to replace it"
 
 # --- inputs ------------------------------------------------------------------------------
 
-def read_input(path: str | Path, limit_bytes: int, param: str, what: str) -> bytes:
-    """The bytes of a regular file of at most ``limit_bytes``; a one-line error otherwise."""
+def check_input(path: str | Path, param: str, what: str) -> os.stat_result:
+    """A one-line error unless ``path`` is an existing regular file; its stat otherwise (so a
+    command can check every input before it spends time on the first)."""
     path = Path(path)
     try:
         info = path.stat()
@@ -56,6 +57,13 @@ def read_input(path: str | Path, limit_bytes: int, param: str, what: str) -> byt
         raise SqueaklabError(f"{name(param)} {str(path)!r}: is a directory, not {what}")
     if not stat.S_ISREG(info.st_mode):
         raise SqueaklabError(f"{name(param)} {str(path)!r}: is not a regular file ({what} expected)")
+    return info
+
+
+def read_input(path: str | Path, limit_bytes: int, param: str, what: str) -> bytes:
+    """The bytes of a regular file of at most ``limit_bytes``; a one-line error otherwise."""
+    path = Path(path)
+    info = check_input(path, param, what)
     if info.st_size > limit_bytes:
         raise SqueaklabError(f"{name(param)} {str(path)!r}: is {human_bytes(info.st_size)}; {what} may "
                              f"be at most {human_bytes(limit_bytes)}")

@@ -257,13 +257,27 @@ def suggest_key(key: str) -> str:
 def _coerce_vector(field: Field, value) -> tuple[float, float, float]:
     if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 3:
         raise ConfigError(field.name, value, field.allowed)
+    # every element a number, as every other number: a string is refused, not converted
+    if any(isinstance(v, bool) or not isinstance(v, numbers.Real) for v in value):
+        raise ConfigError(field.name, list(value), f"{field.allowed}; each element a number")
     try:
-        vector = tuple(float(v) for v in value if not isinstance(v, bool))
-    except (TypeError, ValueError, OverflowError):
+        vector = tuple(float(v) for v in value)
+    except OverflowError:
         raise ConfigError(field.name, value, field.allowed) from None
     if len(vector) != 3 or not all(math.isfinite(v) for v in vector) or not any(vector):
         raise ConfigError(field.name, value, field.allowed)
     return vector
+
+
+# a length typed in millimetres or micrometres where metres are asked for
+_UNIT_SLIPS = {"m": (("mm", 1e-3), ("µm", 1e-6))}
+
+
+def _unit_hint(field: Field, number: float) -> str:
+    for unit, factor in _UNIT_SLIPS.get(field.unit, ()):
+        if field.in_range(number * factor):
+            return f" ({number:g} {unit} is {number * factor:g} {field.unit})"
+    return ""
 
 
 def _coerce(field: Field, value):
@@ -279,7 +293,7 @@ def _coerce(field: Field, value):
         except OverflowError:
             raise ConfigError(field.name, value, field.allowed) from None
         if not math.isfinite(number) or not field.in_range(number):
-            raise ConfigError(field.name, value, field.allowed)
+            raise ConfigError(field.name, value, field.allowed + _unit_hint(field, number))
         return int(value) if field.kind == INT else number
     if not isinstance(value, str):
         raise ConfigError(field.name, value, "must be a string")
@@ -320,8 +334,12 @@ def parse_overrides(texts) -> dict[str, Any]:
 def load_toml(path: str | Path) -> dict:
     from ..base.files import read_input
 
-    data = read_input(path, MAX_CONFIG_BYTES, "source", "a TOML config")
     where = f"{name('source')} {str(path)!r}"
+    if Path(path).suffix.lower() == ".npz":
+        raise SqueaklabError(f"{where}: is a result (or structure) file, not a TOML config; a run's config is "
+                             "in its file (squeaklab.load_result(path).config), and squeaklab config > my.toml "
+                             "writes one to edit")
+    data = read_input(path, MAX_CONFIG_BYTES, "source", "a TOML config")
     try:
         return tomllib.loads(data.decode("utf-8"))
     except UnicodeDecodeError:

@@ -63,13 +63,20 @@ class StemMatrices:
     compliance_m_N: np.ndarray        # K_s^-1
 
 
+def _unit(vector) -> np.ndarray:
+    """The vector normalized without overflow or underflow: scaled by its largest component
+    first (a direction of [1e200, 1e200, 0] or [1e-320, 0, 0] is as good as any)."""
+    vector = np.asarray(vector, dtype=float)
+    scaled = vector / np.max(np.abs(vector))
+    return scaled / np.linalg.norm(scaled)
+
+
 def stem_directions(axis, bending_axis) -> np.ndarray | None:
     """The stem's principal directions as rows: a_1 = axis normalized, a_2 = bending_axis
     without its part along a_1, normalized, a_3 = a_1 x a_2; None when bending_axis is
     (numerically) parallel to axis."""
-    axial = np.asarray(axis, dtype=float)
-    axial = axial / np.linalg.norm(axial)
-    given = np.asarray(bending_axis, dtype=float)
+    axial = _unit(axis)
+    given = _unit(bending_axis)
     bending = given - (given @ axial) * axial
     if np.linalg.norm(bending) <= 1e-6 * np.linalg.norm(given):
         return None
@@ -113,6 +120,13 @@ def model_vector(cfg, derived: Derived | None = None) -> np.ndarray:
     model[L.EFFECTIVE_MODULUS_PA] = d.effective_modulus_Pa
     model[L.SUPPORT_DAMPING_N_S_M] = cfg.support.damping_N_s_m
     return model
+
+
+def friction_label(law: str, static: float, dynamic: float) -> str:
+    """The friction law with the coefficients it uses: Coulomb has one."""
+    if law == "coulomb":
+        return f"Coulomb μ {dynamic:g}"
+    return f"{law} c_f {static:g}, c_d {dynamic:g}"
 
 
 def stem_label(cfg) -> str:

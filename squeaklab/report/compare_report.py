@@ -163,6 +163,10 @@ def compare_files(run_paths: list, recording_paths: list, out, *, channel: int |
         raise SqueaklabError(f"compare: give at least one run ({name('run_paths')}) or recording "
                              f"({name('recording_paths')})")
     check_window(start_s, end_s)
+    for param, paths, what in (("run_paths", run_paths, "a result file"),
+                               ("recording_paths", recording_paths, "an audio file")):
+        for path in paths:                   # all of them before the first is loaded
+            files.check_input(path, param, what)
     files.check_output(out, overwrite=overwrite, folder=True, inputs=[*run_paths, *recording_paths])
     sets = [f0_of_run(load_result(p), Path(p).stem) for p in run_paths]
     sets += [f0_of_recording(read_recording(p, channel), Path(p).name, start_s, end_s)

@@ -8,6 +8,7 @@ import numpy as np
 
 from ..base import files
 from ..inputs.config import argument
+from ..inputs.parameters import friction_label
 from ..inputs.setup import Setup, prepare
 from ..linear.stability import (DEFAULT_POINTS, SELF_EXCITED_GROWTH_1_S, CriticalFriction, DampingCalibration,
                                 StabilityMap, calibrate_damping, scaled_friction, stability)
@@ -46,8 +47,7 @@ def stability_figure(m, critical=None, run_track=None):
     s = m.settings
     friction = s["friction"]
     crit = f"; {critical_text(critical)}" if critical is not None else ""
-    law = (f"Coulomb μ {friction['dynamic']:g}" if friction["law"] == "coulomb"
-           else f"c_f {friction['static']:g}, c_d {friction['dynamic']:g}")
+    law = friction_label(friction["law"], friction["static"], friction["dynamic"])
     stem = s.get("stem") or "rigid stem"
     ax[0].set_title(f"Linear stability of steady sliding — {law}, support damping "
                     f"{si(s['support_damping_N_s_m'], 'N s/m')}\n{stem}\n"
@@ -254,8 +254,7 @@ def write_stability(m: StabilityMap, out, *, critical: CriticalFriction | None =
                                  "points": int(locus.friction.size),
                                  "frictionless_pair_nearest_onset_Hz": locus.coupled_modes_Hz}
     friction = m.settings["friction"]
-    law = (f"Coulomb μ {friction['dynamic']:g}" if friction["law"] == "coulomb" else
-           f"{friction['law']} c_f {friction['static']:g}, c_d {friction['dynamic']:g}")
+    law = friction_label(friction["law"], friction["static"], friction["dynamic"])
     title = f"Modes of steady sliding — {m.settings.get('stem') or 'rigid stem'}; {law}"
 
     def fill(folder):
@@ -285,12 +284,20 @@ def onset_root_locus(setup: Setup, critical: CriticalFriction) -> RootLocus | No
                       lambda trial, f: scaled_friction(trial, f, critical.dynamic_ratio), critical.value)
 
 
-def _mode_lines(tables: list[ModeTable]) -> list[str]:
+def _mode_lines(tables: list[ModeTable], asked_s=(), period_s: float | None = None) -> list[str]:
     lines = []
-    for table in tables:
+    for i, table in enumerate(tables):
         k = int(np.argmax(table.growth_rate_1_s))
         body = "stem" if table.stem_energy_share[k] > 0.5 else "head"
-        lines.append(f"modes at t = {table.time_s:.4g} s: {table.frequency_Hz.size} eigenpairs; the least stable "
+        oscillatory = int(np.count_nonzero(table.frequency_Hz > 0))
+        real = table.frequency_Hz.size - oscillatory
+        asked = asked_s[i] if i < len(asked_s) else table.time_s
+        wrapped = (f" ({asked:.4g} s is that instant of the {period_s:.4g} s gait cycle)"
+                   if period_s is not None and abs(asked - table.time_s) > 1e-12 else "")
+        lines.append(f"modes at t = {table.time_s:.4g} s{wrapped}: {oscillatory} oscillatory "
+                     f"pair{'s' if oscillatory != 1 else ''}"
+                     + (f" and {real} real eigenvalue{'s' if real != 1 else ''}" if real else "")
+                     + "; the least stable "
                      f"{table.frequency_Hz[k]:.0f} Hz, growth {table.growth_rate_1_s[k]:.3g} 1/s, "
                      f"{100 * max(table.head_energy_share[k], table.stem_energy_share[k]):.0f} % of its energy "
                      f"in the {body}")
@@ -307,7 +314,8 @@ def stability_report(source=None, *, overrides=None, out, points: int = DEFAULT_
     setup = prepare(source, overrides)
     cfg = setup.config
     # the gait is periodic: an instant past the cycle is that instant of the next one
-    instants = [argument("modes_at_s", t, low=0.0, high=1e6, unit="s") % setup.gait.period_s for t in modes_at_s or ()]
+    asked = [argument("modes_at_s", t, low=0.0, high=1e6, unit="s") for t in modes_at_s or ()]
+    instants = [t % setup.gait.period_s for t in asked]
     files.check_output(out, overwrite=overwrite, folder=True,
                        inputs=[p for p in (source if isinstance(source, (str, Path)) else None,
                                            run_path) if p is not None])
@@ -352,7 +360,7 @@ def stability_report(source=None, *, overrides=None, out, points: int = DEFAULT_
         lines.append(critical_text(critical) + onset_at)
     locus = onset_root_locus(setup, critical) if critical is not None else None
     modes = modes_at(setup, instants) if instants else None
-    lines += _mode_lines(modes or [])
+    lines += _mode_lines(modes or [], asked, setup.gait.period_s)
     path = write_stability(m, out, critical=critical, calibration=calibration, run_track=track,
                            modes=modes, locus=locus, overwrite=overwrite)
     return path, lines

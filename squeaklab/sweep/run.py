@@ -161,9 +161,12 @@ def run_cases(executor, cases: list[Case], store: SweepStore, window: int, keep_
         finished, _ = concurrent.futures.wait(in_flight, timeout=HEARTBEAT_S,
                                               return_when=concurrent.futures.FIRST_COMPLETED)
         if not finished and progress is not None:      # long cases: say how far they are
+            # a case runs once its worker has reported on it; the rest of the window waits for a worker
             known = running(in_flight)
-            progress(total_done + computed + sum(known), total, f"{len(in_flight)} case(s) running" + (
-                f", {100 * sum(known) / len(known):.0f} % simulated on average" if known else ""))
+            waiting = len(in_flight) - len(known)
+            progress(total_done + computed + sum(known), total, f"{len(known)} case(s) running" + (
+                f", {100 * sum(known) / len(known):.0f} % simulated on average" if known else "")
+                + (f", {waiting} waiting for a worker" if waiting else ""))
         for future in finished:
             case = in_flight.pop(future)
             try:

@@ -259,6 +259,11 @@ def build_spec(config=None, overrides=None, params: list[str] | None = None, spe
             if key in seen:
                 raise SqueaklabError(f"{name('params')}: {shown(key)} is swept twice")
             seen[key] = 1
+    stem_keys = [key for key in seen if key.startswith("stem.") and key != "stem.model"]
+    if stem_keys and base.stem.model == "rigid" and "stem.model" not in seen:
+        # every case would be the same rigid design
+        raise SqueaklabError(f"{name('params')}: {shown(stem_keys[0])} does nothing while stem.model = 'rigid'; "
+                             f"set stem.model (compliant, beam or matrices) in the base config or sweep it")
     sweep = SweepSpec(base, axes, {"params": list(params or []), "spec": str(spec) if spec else None,
                                    "overrides": base_overrides,
                                    "config": str(config) if isinstance(config, (str, Path)) else None},
