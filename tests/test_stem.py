@@ -294,3 +294,44 @@ def test_sweep_critical_friction_on_coulomb_varies_its_coefficient(tmp_path):
     assert [r["onset_mechanism"] for r in rows] == ["mode coupling"] * 2
     assert float(rows[1]["critical_friction"]) > float(rows[0]["critical_friction"])
     assert "critical friction.dynamic" in result.stdout
+
+
+# --- the stem's own report ------------------------------------------------------------------------
+
+def test_the_force_through_the_stem_from_the_heads_equation_is_the_spring_damper_force():
+    """``analysis.stem.stem_force_N`` (m_h (a + g) + F_n n - F_f + c v, from the head's arrays
+    alone) against K_s (x_s - p) + C_s (v_s - v) computed from the stem's own arrays."""
+    from squeaklab.analysis.stem import stem_force_N
+
+    cfg = resolve_config({"stem": {"model": "compliant"}, "friction": {"law": "coulomb", "dynamic": 0.2},
+                          "support": {"damping_N_s_m": 500.0}})
+    run = squeaklab.simulate(cfg, duration_s=0.05)
+    matrices = stem_matrices(cfg)
+    spring = ((run.stem_position_m - run.position_m) @ matrices.stiffness_N_m.T
+              + (run.stem_velocity_m_s - run.velocity_m_s) @ matrices.damping_N_s_m.T)
+    # both in double precision from the same state: rounding of forces of ~3 kN
+    assert np.allclose(stem_force_N(run), spring, rtol=0, atol=1e-8 * np.abs(spring).max())
+
+
+def test_a_stem_analysis_has_its_own_section_names_folders_and_titles(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)                  # listen writes audio_out/ here
+    run = squeaklab.simulate({"stem": {"model": "compliant"}, "friction": {"law": "coulomb", "dynamic": 0.2}},
+                             duration_s=0.4).save(tmp_path / "s.npz")
+    result = run_cli("analyze", run, "--body", "stem", "-q")
+    assert result.exit_code == 0, result.output
+    assert "stem vibration: squeaks yes (mode coupling)" in result.stdout
+    folder = tmp_path / "s-stem-report"
+    summary = json.loads((folder / "summary.json").read_text())
+    stem = summary["stem"]
+    assert stem["analyzed_body"] == "stem" and stem["model"].startswith("compliant stem")
+    # the stem passes the mode-coupling squeak to the head: its force peaks at the squeak's pitch
+    f0 = summary["squeak"]["phases"]["whole"]["f0_dominant_Hz"]
+    assert stem["force_dominant_Hz"] == pytest.approx(f0, abs=100.0)       # Welch bins of 50 Hz
+    assert 0.0 < stem["stem_acceleration_share"] < 1.0
+    report = (folder / "report.md").read_text()
+    assert report.startswith("# squeaklab report: the stem's vibration")
+    assert "## Stem vibration" in report and "## The stem's own motion" in report and "Head vibration" not in report
+    assert (folder / "figures" / "stem_motion.png").is_file()
+    listened = run_cli("listen", run, "--body", "stem")
+    assert listened.exit_code == 0 and "audio_out/s-stem.wav" in listened.stdout
+    assert (tmp_path / "audio_out" / "s-stem.wav").is_file()

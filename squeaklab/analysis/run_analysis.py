@@ -15,12 +15,14 @@ import numpy as np
 from ..base.errors import SqueaklabError, name
 from ..base.intervals import intervals_where
 from ..inputs.gait import femur_rotation
+from ..inputs.parameters import stem_label
 from . import loads, paths
 from .bands import GAIT_HIGHPASS_HZ, squeak_f0_band
 from .harmonics import Harmonics, harmonic_analysis
 from .record import Record, plain
 from .spectral import Spectrogram, spectrograms
 from .squeak import SqueakAnalysis, analyze_run_squeak
+from .stem import StemMotion, StemSeries, stem_motion
 from .stickslip import StickSlipWindows, phase_fractions, stick_slip_windows
 from .vibration import Vibration, vibration_of_run
 
@@ -185,6 +187,8 @@ class RunAnalysis:
     wear: Wear
     path_series: PathSeries
     load_series: LoadSeries
+    stem: StemMotion | None = None           # a run whose stem moves: the stem's own motion
+    stem_series: StemSeries | None = None
 
     @property
     def settled(self) -> int:
@@ -198,7 +202,7 @@ class RunAnalysis:
                       "design": self.design, "penetration": self.penetration, "stick_slip": self.stick_slip_stats,
                       "paths": self.paths, "vibration": self.vibration_amplitude, "moments": self.moments,
                       "contact_stress": self.contact_stress, "edge_loading": self.edge_loading,
-                      "wear": self.wear})
+                      "wear": self.wear, **({"stem": self.stem} if self.stem is not None else {})})
 
 
 # --- the stages ----------------------------------------------------------------------------------
@@ -412,9 +416,11 @@ def analyze_run(run, at_s: list[float] | None = None, progress=None, vibration: 
     step(5)
     metrics = design_metrics(run, vib, settled)
     moments, stress, edge, wear, load_series = _loads(run, vib, settled, metrics)
-    amplitude = VibrationAmplitude(**paths.vibration_amplitude(run.position_m[s:], fs))
+    position = run.stem_position_m if vib.body == "stem" else run.position_m
+    amplitude = VibrationAmplitude(**paths.vibration_amplitude(position[s:], fs))
+    stem, stem_series = stem_motion(run, vib, stem_label(run.config)) or (None, None)
     step(len(STAGES))
     return RunAnalysis(run, vib, squeak, total, axes, vib_harmonics, pen_harmonics, windows, list(at_s),
                        _run_info(run, vib), _squeak_numbers(squeak, vib), metrics, _penetration(run, s, metrics),
                        _stick_slip_stats(windows, squeak), path_numbers, amplitude, moments, stress, edge,
-                       wear, path_series, load_series)
+                       wear, path_series, load_series, stem, stem_series)

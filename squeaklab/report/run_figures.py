@@ -279,7 +279,8 @@ def gait_inputs(a):
     for i, name in enumerate("xyz"):
         ax[0].plot(t, load[:, i], label=f"load {name}")
     ax[0].plot(t, np.linalg.norm(load, axis=1), "k", lw=1, label="|load|")
-    ax[0].set_ylabel("load on the head, cup frame (N)")
+    carrier = "the head" if "stem_position_m" not in r.arrays else "the stem"
+    ax[0].set_ylabel(f"gait load on {carrier},\ncup frame (N)")
     angles = _strided(r.gait_angles_deg, 3000)
     for i, name in enumerate(("flexion", "abduction", "internal rotation")):
         ax[1].plot(t, angles[:, i], label=name)
@@ -492,15 +493,27 @@ def penetration(a):
         level = 20 * np.log10(np.maximum(spec[keep], 1e-300) / spec[keep].max())
         ax[row, 1].plot(freqs[keep] / 1e3, np.maximum(level, -120.0), lw=0.8)
         ax[row, 1].set_ylim(-120, 5)
-        if np.isfinite(h.fundamental_Hz):
+        # a fundamental and a THD only where the vibration sounds: elsewhere the largest peak of
+        # the spectrum is not a tone's
+        tone = _sounding_at(a, h.at_s) and np.isfinite(h.fundamental_Hz)
+        if tone:
             for k in range(1, len(h.amplitudes) + 1):
                 if k * h.fundamental_Hz <= 20000:
                     ax[row, 1].axvline(k * h.fundamental_Hz / 1e3, color="tab:red", ls=":", lw=0.8)
         ax[row, 1].set_xlabel("frequency (kHz)")
         ax[row, 1].set_ylabel("spectrum (dB re its peak)")
-        ax[row, 1].set_title(f"f0 = {si(h.fundamental_Hz, 'Hz')}, THD {si(100 * h.thd, '%')} (dotted: harmonics)")
+        ax[row, 1].set_title(f"f0 = {si(h.fundamental_Hz, 'Hz')}, THD {si(100 * h.thd, '%')} (dotted: harmonics)"
+                             if tone else f"no tone here: the {a.vibration.body} does not sound at {si(h.at_s, 's')}")
     fig.subplots_adjust(left=0.07, right=0.98, bottom=0.08, top=0.94, hspace=0.42, wspace=0.22)
     return fig
+
+
+def _sounding_at(a, at_s: float) -> bool:
+    """Whether the f0 track's frame nearest ``at_s`` sounds."""
+    times = a.squeak.track.time_s
+    if times.size == 0:
+        return False
+    return bool(a.squeak.verdict.sounding[int(np.argmin(np.abs(times - at_s)))])
 
 
 def moments_stress(a):
@@ -548,3 +561,44 @@ def moments_stress(a):
 def spans(t, mask):
     step = t[1] - t[0] if t.size > 1 else 0.0
     return [(t[s], t[e - 1] + step) for s, e, on in runs(mask) if on]
+
+
+# --- the stem ----------------------------------------------------------------------------------
+
+def stem_motion(a):
+    """The stem against the head (above 150 Hz), the force it passes to the head, and that
+    force's spectrum with the squeak's dominant f0 (a run whose stem moves)."""
+    series, motion = a.stem_series, a.stem
+    fig, ax = subplots(3, 1, figsize=(9, 8.4))
+    for i, name in enumerate("xyz"):
+        _band(ax[0], series.time_s, series.relative_displacement_m[:, i] * UM, f"C{i}", label=name)
+    ax[0].set_ylabel("stem − head above\n150 Hz (µm)")
+    fig.suptitle(f"The stem, {motion.model}: its motion against the head, the force it passes\n"
+                 "to the head and that force's spectrum, over the settled contact", fontsize=10)
+    for i, name in enumerate("xyz"):
+        _band(ax[1], series.time_s, series.force_N[:, i], f"C{i}", label=f"S {name}")
+    tc, lo, hi = _envelope(series.time_s, a.run.load_N[a.settled:])
+    ax[1].plot(tc, np.linalg.norm(0.5 * (lo + hi), axis=1), "k", lw=0.8, label="|gait load|")
+    ax[1].set_ylabel("force of the stem\non the head (N)")
+    for x in ax[:2]:
+        x.set_xlabel("time (s)")
+        x.set_xlim(series.time_s[0], series.time_s[-1])
+        _outside_legend(x)
+    kHz = series.spectrum_Hz / 1e3
+    shown = series.spectrum_Hz <= 20e3
+    level = 10 * np.log10(np.maximum(series.force_psd_N2_Hz[shown], 1e-30))
+    ax[2].plot(kHz[shown], level, color="k", lw=0.8, label="force through the stem")
+    ax[2].set_ylim(np.max(level) - 80, np.max(level) + 5)
+    if np.isfinite(motion.force_dominant_Hz):
+        ax[2].axvline(motion.force_dominant_Hz / 1e3, color="tab:red", ls="--", lw=0.9,
+                      label=f"its peak, {si(motion.force_dominant_Hz, 'Hz')}")
+    f0 = a.squeak.summary.whole.f0_dominant_Hz
+    if np.isfinite(f0):
+        ax[2].axvline(f0 / 1e3, color="tab:blue", ls=":", lw=1.2,
+                      label=f"dominant f0 of the {a.vibration.body}, {si(f0, 'Hz')}")
+    ax[2].set_xlabel("frequency (kHz)")
+    ax[2].set_ylabel("PSD above 150 Hz,\nx + y + z (dB re 1 N²/Hz)")
+    ax[2].set_xlim(0, kHz[shown][-1])
+    _outside_legend(ax[2])
+    fig.subplots_adjust(left=0.11, right=0.74, bottom=0.07, top=0.92, hspace=0.45)
+    return fig

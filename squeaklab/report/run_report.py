@@ -87,9 +87,10 @@ def run_document(a, source: str) -> Document:
         f"and the normal force {si(pen.max_force_during_settling_N, 'N')}.",
     ])])
     amplitude = a.vibration_amplitude
-    vib = Section("Head vibration", [Bullets(
+    body = a.vibration.body
+    vib = Section(f"{body.capitalize()} vibration", [Bullets(
         [_harmonics_line(h, "m/s²") for h in a.vibration_harmonics]
-        + ["RMS displacement above 150 Hz per axis (x, y, z): "
+        + [f"RMS displacement of the {body} above 150 Hz per axis (x, y, z): "
            + ", ".join(si(x, "m") for x in amplitude.rms_m) + "; peak-to-peak: "
            + ", ".join(si(x, "m") for x in amplitude.peak_to_peak_m) + ".",
            "Principal vibration axis (x, y, z): " + ", ".join(number(c) for c in a.squeak_numbers.principal_axis)
@@ -139,7 +140,23 @@ def run_document(a, source: str) -> Document:
                             f"the frame's RMS {a.vibration.body} acceleration (all three axes) is ≥ 1 m/s²")
     squeak.blocks[-1].items.append(f"Signal: {a.squeak_numbers.signal}; so the pitch and the verdict do not "
                                    "depend on how the frame is oriented.")
-    return Document("squeaklab report", [squeak, run, vib, penetration, stick, paths, loads])
+    sections = [squeak, run, vib] + ([stem_section(a.stem)] if a.stem is not None else [])
+    title = "squeaklab report" + (f": the {body}'s vibration" if body != "head" else "")
+    return Document(title, sections + [penetration, stick, paths, loads])
+
+
+def stem_section(m) -> Section:
+    axes = ", ".join
+    return Section("The stem's own motion", [Bullets([
+        f"{m.model[0].upper() + m.model[1:]}; the force it passes to the head: mean (x, y, z) "
+        f"{axes(si(v, 'N') for v in m.force_mean_N)}, largest |S| {si(m.force_max_N, 'N')}; above 150 Hz "
+        f"RMS {si(m.force_vibration_rms_N, 'N')}, its spectrum's peak at {si(m.force_dominant_Hz, 'Hz')}.",
+        f"Stem against head above 150 Hz, RMS per axis: {axes(si(v, 'm') for v in m.relative_displacement_rms_m)}; "
+        f"peak-to-peak {axes(si(v, 'm') for v in m.relative_displacement_peak_to_peak_m)}.",
+        f"The vibration between them: the stem's RMS velocity is {number(m.velocity_rms_ratio)} × the head's; "
+        f"its share of the summed acceleration power {percent(m.stem_acceleration_share)}.",
+        f"Rule: {m.rule}.",
+    ])])
 
 
 RUN_FIGURES = (
@@ -170,12 +187,17 @@ RUN_FIGURES = (
 def _run_figure(key: str, a):
     from . import run_figures as F
 
+    body = a.vibration.body.capitalize()
     if key == "squeak":
-        return F.squeak_figure(a.squeak, "Head vibration", a.run)
+        return F.squeak_figure(a.squeak, f"{body} vibration", a.run)
     if key == "spectrogram":
         return F.spectrogram_f0(a.spectrogram, a.squeak.track, a.squeak.verdict,
-                                "Head vibration over the settled contact, all axes", "m/s²")
+                                f"{body} vibration over the settled contact, all axes", "m/s²")
     return getattr(F, key)(a)
+
+
+STEM_FIGURE = ("stem_motion", "The stem against the head above 150 Hz, the force it passes to the head with the "
+                              "gait load, and that force's spectrum with the squeak's dominant f0.")
 
 
 FIGURE_WORKERS = 2              # the machine we target has two cores
@@ -249,7 +271,8 @@ def analyze_run_report(run, out, at_s: list[float] | None = None, overwrite: boo
     files.check_output(out, overwrite=overwrite, folder=True)
     a = analyze_run(run, at_s, body=body, progress=None if progress is None else
                     (lambda done, total, stage: progress(done, 2 * total, stage)))
-    return _write_report(Path(out), run_document(a, source), list(RUN_FIGURES),
+    figures = list(RUN_FIGURES) + ([STEM_FIGURE] if a.stem is not None else [])
+    return _write_report(Path(out), run_document(a, source), figures,
                          lambda key: _run_figure(key, a), a.summary(), overwrite,
                          None if progress is None else
                          (lambda done, total, stage: progress(total + done, 2 * total, stage)))
@@ -331,7 +354,8 @@ def analyze_source(source: str | Path, out: str | Path | None = None, *, at_s=No
     only) is how far a frame's strongest harmonic must stand above its local floor; ``body``
     (results only) which body's vibration is analyzed."""
     source = Path(source)
-    out = Path(files.require_name(out)) if out is not None else source.with_name(f"{source.stem}-report")
+    suffix = "" if body == "head" else f"-{body}"          # a stem's report beside the head's, not over it
+    out = Path(files.require_name(out)) if out is not None else source.with_name(f"{source.stem}{suffix}-report")
     kind = source_kind(source)
     if body != "head" and kind != "result":
         raise SqueaklabError(f"{name('body')} = {body!r}: applies to simulation results; a recording is one signal")
@@ -347,4 +371,5 @@ def analyze_source(source: str | Path, out: str | Path | None = None, *, at_s=No
         from ..sound.recordings import read_recording
 
         path = analyze_audio_report(read_recording(source, channel), out, at_s, overwrite, progress, voicing_db)
-    return path, summary_line(json.loads((path / "summary.json").read_text()))
+    line = summary_line(json.loads((path / "summary.json").read_text()))
+    return path, (f"{body} vibration: {line}" if body != "head" else line)

@@ -174,8 +174,10 @@ def listening_signal(run, *, axis="principal", repeat: int = 1, rate: int = 48_0
     return Listening(samples, rate, gain, axes.tolist(), clipped, sidecar)
 
 
-def default_wav_path(source: str | Path) -> Path:
-    return AUDIO_DIR / f"{Path(source).stem}.wav"
+def default_wav_path(source: str | Path, body: str = "head") -> Path:
+    """``audio_out/<run>.wav`` for the head, ``audio_out/<run>-stem.wav`` for the stem."""
+    suffix = "" if body == "head" else f"-{body}"
+    return AUDIO_DIR / f"{Path(source).stem}{suffix}.wav"
 
 
 def check_wav_target(out: Path, overwrite: bool, inputs=()) -> None:
@@ -251,7 +253,8 @@ def write_listening(run, source: str | Path, out: str | Path | None = None, *, a
     -------
     (Listening, wav path, sidecar path)
     """
-    target = (default_wav_path(source) if out is None else files.output_path(out, default_wav_path(source).name))
+    default = default_wav_path(source, body)
+    target = default if out is None else files.output_path(out, default.name)
     listening = listening_signal(run, axis=axis, repeat=repeat, rate=rate,
                                  gain_m_s2_per_full_scale=gain_m_s2_per_full_scale, source=str(source),
                                  body=body)
