@@ -57,7 +57,7 @@ def _settling(ax, a, label=True) -> bool:
         return False
     ax.axvspan(t0, ts, **SETTLING)
     ax.axvline(ts, color="0.45", ls="--", lw=0.8,
-               label=f"settled from {si(ts, 's')} (before it: excluded)" if label else None)
+               label=f"settled from {si(ts, 's')}\n(before it: excluded)" if label else None)
     return True
 
 
@@ -99,10 +99,26 @@ def _outside_legend(ax, **kw):
 
 
 def _cup_plane(ax):
-    """x-y projection of the cup, as the paper's Figs. 5-6: equal scales, mm."""
+    """x-y projection of the cup, as the paper's Figs. 5-6: equal scales, mm; the axes box
+    shrinks to the data's shape rather than the limits widening into empty space."""
     ax.set_xlabel("x, lateral → medial (mm)")
     ax.set_ylabel("y, posterior → anterior (mm)")
-    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_aspect("equal", adjustable="box")
+
+
+def _path_density(ax, points_mm, cmap: str, label: str):
+    """Where a vibrating path spends its time, as a 2-D histogram (log counts; rasterized):
+    a path of thousands of fast oscillations drawn as a line fills its area with ink."""
+    from matplotlib import colormaps
+    from matplotlib.colors import LogNorm
+    from matplotlib.lines import Line2D
+
+    span = np.ptp(points_mm, axis=0).max() or 1.0
+    bins = [max(2, int(np.ceil(200 * np.ptp(points_mm[:, k]) / span))) for k in (0, 1)]   # square cells
+    counts, xe, ye = np.histogram2d(points_mm[:, 0], points_mm[:, 1], bins=bins)
+    ax.pcolormesh(xe, ye, np.where(counts > 0, counts, np.nan).T, cmap=cmap, norm=LogNorm(), rasterized=True,
+                  shading="flat")
+    return Line2D([], [], color=colormaps[cmap](0.7), lw=6, label=label)       # the legend's entry
 
 
 # --- the squeak ------------------------------------------------------------------------------
@@ -300,17 +316,20 @@ def gait_inputs(a):
 
 def sliding_track(a):
     s = a.path_series
-    fig, ax = subplots(1, 2, figsize=(12, 5))
-    contact = _strided(s.contact) * MM
-    ax[0].plot(contact[:, 0], contact[:, 1], lw=0.3, alpha=0.5, color="tab:red",
-               label="contact point on the cup (with the vibration)")
+    # the map's panel as wide as its data are at equal scales (the box shrinks to them)
+    drawn = np.vstack([s.contact[:, :2], s.track[:, :2]])
+    shape = np.ptp(drawn[:, 0]) / max(np.ptp(drawn[:, 1]), 1e-12)
+    fig, ax = subplots(1, 2, figsize=(12, 5), gridspec_kw={"width_ratios": [float(np.clip(shape, 0.4, 1.6)), 1.2]})
+    density = _path_density(ax[0], s.contact[:, :2] * MM, "Reds",
+                            "contact point on the cup, with the vibration (time spent)")
     ax[0].plot(s.gait_scale[:, 0] * MM, s.gait_scale[:, 1] * MM, lw=1.5, color="darkred",
                label="contact point, gait scale (< 50 Hz)")
     ax[0].plot(s.track[:, 0] * MM, s.track[:, 1] * MM, lw=1.5, color="tab:blue",
                label="sliding track of the head point under the settled contact")
     ax[0].plot(*(s.track[0, :2] * MM), "ks", ms=7, label=f"start of the settled contact, t = {si(a.vibration.start_s, 's')}")
     _cup_plane(ax[0])
-    ax[0].legend(loc="upper left", bbox_to_anchor=(0.0, -0.12), frameon=False)
+    handles, _ = ax[0].get_legend_handles_labels()
+    ax[0].legend(handles=[density] + handles, loc="upper left", bbox_to_anchor=(0.0, -0.12), frameon=False)
     ax[0].set_title("Sliding track vs contact point path, x–y projection")
     t = a.run.time_s[a.settled:]
     lengths = s.lengths
@@ -320,8 +339,8 @@ def sliding_track(a):
     ax[1].set_xlabel("time (s)")
     ax[1].set_ylabel("distance (mm)")
     ax[1].legend(loc="upper left")
-    ax[1].set_title(f"Sliding distances (the contact path with the vibration is "
-                    f"{si(lengths['contact_path_m'][-1], 'm')} long)")
+    ax[1].set_title(f"Sliding distances (the contact path with the vibration,\nnot drawn, is "
+                    f"{lengths['contact_path_m'][-1] * MM:,.0f} mm long)")
     fig.subplots_adjust(left=0.07, right=0.98, bottom=0.24, top=0.93, wspace=0.25)
     return fig
 
@@ -331,9 +350,13 @@ def contact_paths(a):
     fig, ax = subplots(1, 3, figsize=(15, 5.4))
     # A load fixed in the cup frame (a hip simulator) puts the ideal joint's contact on one point.
     moves = np.ptp(s.ideal[:, :2], axis=0).max() * MM > 0.01
-    for x, data, label, lw in ((ax[0], s.gait_scale, "dynamic model, gait scale (< 50 Hz)", 1.5),
-                               (ax[1], _strided(s.contact), "dynamic model, with the vibration", 0.3)):
-        x.plot(data[:, 0] * MM, data[:, 1] * MM, lw=lw, color="tab:blue", label=label)
+    ax[0].plot(s.gait_scale[:, 0] * MM, s.gait_scale[:, 1] * MM, lw=1.5, color="tab:blue",
+               label="dynamic model, gait scale (< 50 Hz)")
+    handle = _path_density(ax[1], s.contact[:, :2] * MM, "Blues",
+                           "dynamic model, with the vibration\n(time spent, log scale)")
+    ax[1].plot(s.gait_scale[:, 0] * MM, s.gait_scale[:, 1] * MM, lw=0.8, color="k",
+               label="its gait-scale path")
+    for x in ax[:2]:
         if moves:
             x.plot(s.ideal[:, 0] * MM, s.ideal[:, 1] * MM, "--", color="tab:red", lw=2,
                    label="ideal joint (along the load)")
@@ -341,16 +364,19 @@ def contact_paths(a):
         else:   # a load fixed in the cup frame (a hip simulator): the ideal contact is one point
             x.plot(*(s.ideal[0, :2] * MM), "r^", ms=8, label="ideal joint: one point (the load is fixed in the cup frame)")
         _cup_plane(x)
-        x.legend(loc="upper left", bbox_to_anchor=(0.0, -0.12), frameon=False)
+        handles, _ = x.get_legend_handles_labels()
+        x.legend(handles=([handle] if x is ax[1] else []) + handles, loc="upper left", bbox_to_anchor=(0.0, -0.12),
+                 frameon=False)
     ax[0].set_title("On the cup, gait scale")
     ax[1].set_title("On the cup, with the vibration")
-    head = _strided(s.on_head) * MM
-    ax[2].plot(head[:, 0], head[:, 1], lw=0.4, color="tab:green", label="contact point on the head")
+    head = s.on_head[:, :2] * MM
+    on_head = _path_density(ax[2], head, "Greens", "contact point on the head (time spent)")
     ax[2].plot(head[0, 0], head[0, 1], "ks", ms=7, label="start of the settled contact")
     ax[2].set_xlabel("x, femur frame (mm)")
     ax[2].set_ylabel("y, femur frame (mm)")
-    ax[2].set_aspect("equal", adjustable="datalim")
-    ax[2].legend(loc="upper left", bbox_to_anchor=(0.0, -0.12), frameon=False)
+    ax[2].set_aspect("equal", adjustable="box")
+    handles, _ = ax[2].get_legend_handles_labels()
+    ax[2].legend(handles=[on_head] + handles, loc="upper left", bbox_to_anchor=(0.0, -0.12), frameon=False)
     ax[2].set_title("On the head (turns with the femur)")
     angle = a.paths.angle_from_ideal_deg
     fig.suptitle(f"Contact point: ideal joint vs dynamic model (normal {si(angle['mean'], '°')} "
@@ -404,7 +430,7 @@ def stick_slip(a):
     w = a.stick_slip
     r = a.run
     s = a.settled
-    fig, ax = subplots(3, 1, figsize=(10, 8.2), sharex=True,
+    fig, ax = subplots(3, 1, figsize=(11.5, 8.2), sharex=True,
                        gridspec_kw={"height_ratios": [1.6, 1, 1]})
     used = len(w.duty) * int(round(w.window_s * a.vibration.sample_rate_Hz))   # whole windows
     speed = np.linalg.norm(r.sliding_velocity_m_s[s:s + used], axis=1)
@@ -438,9 +464,9 @@ def stick_slip(a):
                label=f"stick episodes per second\n(counted per {si(w.window_s, 's')} window:\n"
                      f"steps of {si(1 / w.window_s, 'Hz')})")
     tr, v = a.squeak.track, a.squeak.verdict
-    ax[2].plot(tr.time_s[v.sounding], tr.f0_Hz[v.sounding] / 1e3, color="tab:orange", lw=1.2, label="squeak f0")
-    ax[2].plot(tr.time_s[v.sounding], 2 * tr.f0_Hz[v.sounding] / 1e3, color="tab:orange", lw=0.8, ls="--",
-               label="2 × f0")
+    f0_kHz = np.where(v.sounding, tr.f0_Hz, np.nan) / 1e3     # broken where silent, not drawn across
+    ax[2].plot(tr.time_s, f0_kHz, color="tab:orange", lw=1.2, label="squeak f0")
+    ax[2].plot(tr.time_s, 2 * f0_kHz, color="tab:orange", lw=0.8, ls="--", label="2 × f0")
     ax[2].set_ylabel("alternation rate (kHz)")
     ax[2].set_ylim(bottom=0)
     for x in ax:
@@ -448,7 +474,7 @@ def stick_slip(a):
     _outside_legend(ax[1])
     _outside_legend(ax[2])
     _time_axis(ax[2], a)
-    fig.subplots_adjust(left=0.08, right=0.8, bottom=0.07, top=0.95, hspace=0.14)
+    fig.subplots_adjust(left=0.07, right=0.7, bottom=0.07, top=0.95, hspace=0.14)
     _colorbar(fig, mesh, ax[0], "time in each speed bin\n(% of the window)")
     return fig
 
@@ -527,7 +553,7 @@ def moments_stress(a):
     t = r.time_s[s:][inner]
     lo, hi = (e[inner] for e in a.load_series.moment_envelope)
     plo, phi = (e[inner] for e in a.load_series.pressure_envelope)
-    fig, ax = subplots(3, 1, figsize=(10, 8.4), sharex=True)
+    fig, ax = subplots(3, 1, figsize=(11, 8.4), sharex=True)
     for i, (name, color) in enumerate(zip("xyz", ("tab:blue", "tab:orange", "tab:green"))):
         tc, low, _ = _envelope(t, lo[:, i])
         _, _, high = _envelope(t, hi[:, i])
@@ -550,7 +576,7 @@ def moments_stress(a):
     _limits(ax[2], a.load_series.margin, np.zeros(1))
     _time_axis(ax[2], a)
     fig.suptitle("Moments, contact stress and edge loading over the settled contact")
-    fig.subplots_adjust(left=0.08, right=0.83, bottom=0.07, top=0.93, hspace=0.12)
+    fig.subplots_adjust(left=0.08, right=0.72, bottom=0.07, top=0.93, hspace=0.12)
     return fig
 
 
