@@ -228,19 +228,27 @@ class RootLocus:
     partner_branch: np.ndarray | None = None        # (K,): the mode nearest it in frequency at the onset
 
 
+NAN_COMPLEX = complex(np.nan, np.nan)   # "no eigenvalue": nan in both parts (np.nan + 0j has imag 0, a real 0 Hz mode)
+BRANCH_JUMP = 0.25       # a step to an eigenvalue farther than this x |lambda| is another mode: the branch ends
+
+
 def follow_branch(eigenvalues: np.ndarray, start: int, value: complex) -> np.ndarray:
     """One eigenvalue per row of ``eigenvalues`` (K, n): ``value`` at row ``start``, then the
-    nearest one row by row in both directions (a mode followed as a parameter changes)."""
-    branch = np.full(eigenvalues.shape[0], np.nan + 0j)
+    nearest one row by row in both directions (a mode followed as a parameter changes). Where
+    the mode leaves the set (an oscillatory mode turning real, when only those are given) the
+    nearest one left is another mode's: the branch ends there (nan) instead of jumping to it."""
+    branch = np.full(eigenvalues.shape[0], NAN_COMPLEX)
     branch[start] = value
     for rows in (range(start + 1, eigenvalues.shape[0]), range(start - 1, -1, -1)):
         previous = value
         for k in rows:
             candidates = eigenvalues[k][np.isfinite(eigenvalues[k])]
             if candidates.size == 0:
-                continue
-            previous = candidates[np.argmin(np.abs(candidates - previous))]
-            branch[k] = previous
+                break
+            nearest = candidates[np.argmin(np.abs(candidates - previous))]
+            if abs(nearest - previous) > BRANCH_JUMP * abs(previous):
+                break
+            branch[k] = previous = nearest
     return branch
 
 
@@ -255,7 +263,7 @@ def root_locus(setup: Setup, time_s: float, frictions, with_friction, critical: 
     load, omega = frozen_forcing(setup, np.array([float(time_s)]))
     impact = np.array([impact_velocity_m_s or cfg.contact.reference_impact_velocity_m_s])
     n = body_view(setup).size
-    eigenvalues = np.full((friction.size, n), np.nan + 0j)
+    eigenvalues = np.full((friction.size, n), NAN_COMPLEX)
     for k, value in enumerate(friction):
         lin = linearize(with_friction(setup, float(value)), load, omega, impact)
         if lin.in_contact[0]:
@@ -274,11 +282,11 @@ def root_locus(setup: Setup, time_s: float, frictions, with_friction, critical: 
     # follow both from the locus row nearest the critical friction
     start = int(np.argmin(np.abs(friction - critical)))
     row = eigenvalues[start]
-    row_upper = np.where(row.imag > OSCILLATORY * np.abs(row), row, np.nan + 0j)
+    row_upper = np.where(row.imag > OSCILLATORY * np.abs(row), row, NAN_COMPLEX)
     mine = int(np.nanargmin(np.abs(row_upper - onset)))
     others = np.abs(row_upper.imag - row_upper[mine].imag)
     others[mine] = np.nan
-    upper_rows = np.where(eigenvalues.imag > OSCILLATORY * np.abs(eigenvalues), eigenvalues, np.nan + 0j)
+    upper_rows = np.where(eigenvalues.imag > OSCILLATORY * np.abs(eigenvalues), eigenvalues, NAN_COMPLEX)
     locus.onset_branch = follow_branch(upper_rows, start, row_upper[mine])
     if np.any(np.isfinite(others)):
         locus.partner_branch = follow_branch(upper_rows, start, row_upper[int(np.nanargmin(others))])

@@ -13,7 +13,7 @@ from ..inputs.setup import Setup, prepare
 from ..linear.stability import (DEFAULT_POINTS, SELF_EXCITED_GROWTH_1_S, CriticalFriction, DampingCalibration,
                                 StabilityMap, calibrate_damping, scaled_friction, stability)
 from ..linear.stability import critical_friction as find_critical_friction
-from ..linear.modes import ModeTable, RootLocus, modes_at, root_locus
+from ..linear.modes import NAN_COMPLEX, ModeTable, RootLocus, modes_at, root_locus
 from .document import si
 from .run_figures import spans
 from .style import subplots, write_png
@@ -27,38 +27,58 @@ def critical_text(critical: CriticalFriction) -> str:
     return f"critical {critical.key} {critical.value:.3g} ({ratio}{critical.mechanism})"
 
 
+REGIMES = (("self-excited, negative slope", "tab:red"), ("self-excited, mode coupling", "tab:blue"),
+           ("unstable, slower than self-excited", "0.6"), ("non-oscillatory divergence", "tab:purple"))
+
+
+def _regime_strip(ax, m) -> list:
+    """The regime of each instant as a colored strip along the top of ``ax`` (not a wash over
+    the data); returns legend handles for the regimes that occur."""
+    from matplotlib.patches import Patch
+
+    t = m.time_s
+    masks = (m.mechanism == "negative slope", m.mechanism == "mode coupling", m.unstable & ~m.self_excited,
+             m.divergent)
+    handles = []
+    for (label, color), where in zip(REGIMES, masks):
+        bars = [(a0, a1 - a0) for a0, a1 in spans(t, where)]
+        if bars:
+            ax.broken_barh(bars, (0.93, 0.07), transform=ax.get_xaxis_transform(), color=color, lw=0)
+            handles.append(Patch(color=color, label=f"{label} ({100 * np.mean(where):.0f} % of the gait)"))
+    return handles
+
+
 def stability_figure(m, critical=None, run_track=None):
     """Growth rate and frequency of the modes over the gait, with the steady-sliding state
-    that explains them."""
-    fig, ax = subplots(3, 1, figsize=(9, 8.8), sharex=True, gridspec_kw={"height_ratios": [1.2, 1.2, 1]})
+    that explains them; the regime of each instant in a strip along the top."""
+    fig, ax = subplots(3, 1, figsize=(11, 8.8), sharex=True, gridspec_kw={"height_ratios": [1.2, 1.2, 1]})
     t = m.time_s
-    mechanism = m.mechanism
-    shading = ((m.unstable & ~m.self_excited, "0.6", 0.12), (mechanism == "negative slope", "tab:red", 0.12),
-               (mechanism == "mode coupling", "tab:blue", 0.15), (m.divergent, "tab:purple", 0.18))
-    for axis in ax:
-        for where, color, alpha in shading:
-            for a0, a1 in spans(t, where):
-                axis.axvspan(a0, a1, color=color, alpha=alpha, lw=0)
+    regimes = _regime_strip(ax[0], m)
     ax[0].plot(t, m.growth_rate_1_s / 1e3, color="k", lw=1.3, label="largest growth, any mode")
+    # a legend names only what is drawn: a curve that is nowhere finite gets no entry
+    def drawn_label(values, label):
+        return label if np.any(np.isfinite(values)) else None
+
     ax[0].plot(t, m.oscillatory_growth_rate_1_s / 1e3, color="tab:gray", lw=1, ls=":",
-               label="most unstable oscillatory mode")
+               label=drawn_label(m.oscillatory_growth_rate_1_s, "most unstable oscillatory mode"))
     ax[0].axhline(0.0, color="tab:red", lw=0.8, ls="--")
     ax[0].set_ylabel("growth rate (1/ms)")
+    drawn = np.r_[m.growth_rate_1_s, m.oscillatory_growth_rate_1_s]
+    low, high = np.nanmin(drawn), np.nanmax(drawn)
+    ax[0].set_ylim(min(low, 0.0) / 1e3 * 1.1, max(high, 0.0) / 1e3 * 1.18 + 1e-9)   # room for the strip
     s = m.settings
     friction = s["friction"]
-    crit = f"; {critical_text(critical)}" if critical is not None else ""
     law = friction_label(friction["law"], friction["static"], friction["dynamic"])
     stem = s.get("stem") or "rigid stem"
+    crit = f"; {critical_text(critical)}" if critical is not None else ""
     ax[0].set_title(f"Linear stability of steady sliding — {law}, support damping "
                     f"{si(s['support_damping_N_s_m'], 'N s/m')}\n{stem}\n"
-                    f"self-excited (≥ {SELF_EXCITED_GROWTH_1_S:g} 1/s) by negative slope over "
-                    f"{si(100 * np.mean(mechanism == 'negative slope'), '%')} of the gait (red), by mode coupling over "
-                    f"{si(100 * np.mean(mechanism == 'mode coupling'), '%')} (blue)\n"
-                    f"slower growth grey, non-oscillatory divergence purple{crit}", fontsize=9)
+                    f"self-excited (growth ≥ {SELF_EXCITED_GROWTH_1_S:g} 1/s, friction feeding it) over "
+                    f"{si(100 * np.mean(m.self_excited), '%')} of the gait{crit}", fontsize=9)
     frequency = np.where(m.motion == "tangential", m.frequency_Hz, np.nan)
-    ax[1].plot(t, frequency / 1e3, color="k", lw=1.3, label="most unstable oscillatory mode")
+    ax[1].plot(t, frequency / 1e3, color="k", lw=1.3, label=drawn_label(frequency, "most unstable oscillatory mode"))
     ax[1].plot(t, m.pendulum_frequency_Hz / 1e3, color="tab:blue", lw=1, ls="--",
-               label="pendulum √(F/(m(c+δ)))/2π, F the load")
+               label="pendulum √(F/(m(c+δ)))/2π,\nF the load")
     if run_track is not None:
         rt, rf = run_track
         ax[1].plot(rt, np.asarray(rf) / 1e3, ".", ms=3, color="tab:orange", label="run: squeak f0")
@@ -66,23 +86,25 @@ def stability_figure(m, critical=None, run_track=None):
     if onset:                 # where (and at what pitch) the gait first self-excites at the onset friction
         for axis in ax:
             axis.axvline(critical.at_time_s, color="tab:red", ls=":", lw=1.2,
-                         label=f"onset at {critical.key} = {critical.value:.3g}: t = {critical.at_time_s:.3f} s"
+                         label=f"onset at {critical.key}\n= {critical.value:.3g}: t = {critical.at_time_s:.3f} s"
                          if axis is ax[0] else None)
         if critical.frequency_Hz is not None:
             ax[1].plot(critical.at_time_s, critical.frequency_Hz / 1e3, "*", color="tab:red", ms=12,
                        label=f"onset mode, {si(critical.frequency_Hz, 'Hz')}")
     ax[1].set_ylabel("frequency (kHz)")
     shown = np.r_[m.pendulum_frequency_Hz, frequency, [critical.frequency_Hz or 0.0] if onset else [], 1.0]
-    top = np.nanmax(shown) / 1e3
-    ax[1].set_ylim(0, 1.45 * top)     # room for the legend above the curves
+    ax[1].set_ylim(0, 1.1 * np.nanmax(shown) / 1e3)
     in_contact = np.isfinite(m.growth_rate_1_s)
     tangential = float(np.mean(m.motion[in_contact] == "tangential")) if in_contact.any() else 1.0
     if tangential < 0.5:      # heavy support damping: the tangential modes do not oscillate
-        ax[1].text(0.01, 0.04, f"the tangential modes are over-damped (real eigenvalues) at "
-                   f"{100 * (1 - tangential):.0f} % of the instants: no oscillatory tangential mode to draw there",
-                   transform=ax[1].transAxes, fontsize=8, color="0.3")
-    ax[0].legend(loc="upper left", fontsize=8)
-    ax[1].legend(loc="upper right", ncol=2, fontsize=8)
+        ax[1].text(1.01, 0.0, f"The tangential modes are\nover-damped (real eigenvalues)\nat "
+                   f"{100 * (1 - tangential):.0f} % of the instants: no\noscillatory tangential mode\nto draw there.",
+                   transform=ax[1].transAxes, fontsize=8, color="0.3", va="bottom")
+    lines, _ = ax[0].get_legend_handles_labels()
+    # legends beside the data, never on it
+    ax[0].legend(handles=lines + regimes, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0,
+                 frameon=False, fontsize=8)
+    ax[1].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, frameon=False, fontsize=8)
     ax[2].plot(t, m.normal_force_N / 1e3, color="tab:brown", lw=1.2)
     ax[2].set_ylabel("normal force (kN)", color="tab:brown")
     ax[2].set_ylim(bottom=0)
@@ -94,7 +116,7 @@ def stability_figure(m, critical=None, run_track=None):
     ax[2].set_xlabel("time in the gait cycle (s)")
     ax[2].set_title("steady-sliding state")
     ax[0].set_xlim(t[0], t[-1] + (t[1] - t[0] if t.size > 1 else 0))
-    fig.subplots_adjust(left=0.08, right=0.92, bottom=0.07, top=0.87, hspace=0.22)
+    fig.subplots_adjust(left=0.07, right=0.7, bottom=0.07, top=0.89, hspace=0.22)
     return fig
 
 
@@ -142,6 +164,20 @@ def modes_csv(tables: list[ModeTable]) -> str:
     return _csv_text(ModeTable.COLUMNS, [row for table in tables for row in table.rows()])
 
 
+def _symlog_ticks(axis, values, which: str = "x") -> None:
+    """Ticks of a symlog axis (linear within +-10) at 0 and every second decade that the
+    values reach, so that the labels do not run into each other."""
+    finite = np.asarray(values, dtype=float)
+    finite = finite[np.isfinite(finite)]
+    top = np.log10(max(np.max(np.abs(finite)) if finite.size else 10.0, 10.0))
+    decades = 10.0 ** np.arange(1, np.ceil(top) + 1)
+    decades = decades[::2] if decades.size > 3 else decades
+    ticks = np.r_[-decades[::-1], 0.0, decades]
+    low, high = (finite.min(), finite.max()) if finite.size else (-10.0, 10.0)
+    keep = (ticks >= min(low, 0.0) * 1.0001 - 10) & (ticks <= max(high, 0.0) * 1.0001 + 10)
+    (axis.set_xticks if which == "x" else axis.set_yticks)(ticks[keep])
+
+
 def modes_figure(tables: list[ModeTable], title: str):
     """Frequency against growth rate of every mode at the instants asked, colored by the
     stem's share of the mode's kinetic energy."""
@@ -163,9 +199,13 @@ def modes_figure(tables: list[ModeTable], title: str):
     ax.axvline(SELF_EXCITED_GROWTH_1_S, color="tab:red", lw=0.8, ls=":",
                label=f"self-excited from {SELF_EXCITED_GROWTH_1_S:g} 1/s")
     ax.set_xscale("symlog", linthresh=10.0)
+    _symlog_ticks(ax, np.r_[[SELF_EXCITED_GROWTH_1_S], np.concatenate([t.growth_rate_1_s for t in tables])])
     ax.set_xlabel("growth rate Re λ (1/s; symmetric log scale, linear within ±10)")
     ax.set_ylabel("frequency Im λ / 2π (kHz)")
-    ax.set_ylim(bottom=0)
+    # room around the markers: a real eigenvalue sits at 0 Hz, the fastest decay at the left edge
+    top = max(float(np.nanmax(t.frequency_Hz)) for t in tables) / 1e3 if tables else 1.0
+    ax.set_ylim(-0.04 * top, 1.06 * top)
+    ax.margins(x=0.06)
     ax.set_title(title, fontsize=9)
     fig.colorbar(cm.ScalarMappable(norm=norm, cmap="coolwarm"), ax=ax,
                  label="stem share of the mode's kinetic energy (0 head, 1 stem)")
@@ -183,7 +223,7 @@ def root_locus_figure(locus: RootLocus):
     f = locus.friction
     values = locus.eigenvalues
     # oscillatory modes only (a real eigenvalue has no pitch), above 10 Hz
-    upper = np.where(values.imag > 2 * np.pi * 10.0, values, np.nan + 0j)
+    upper = np.where(values.imag > 2 * np.pi * 10.0, values, NAN_COMPLEX)
     norm = colors.Normalize(f.min(), f.max())
     colors = cm.viridis(norm(f))
     for k in range(f.size):
@@ -202,6 +242,7 @@ def root_locus_figure(locus: RootLocus):
         ax[2].plot(f, branch.real, color=color, lw=1.4, label=label)
     ax[0].axvline(0.0, color="k", lw=0.8)
     ax[0].set_xscale("symlog", linthresh=10.0)
+    _symlog_ticks(ax[0], upper.real)
     ax[0].set_xlabel("Re λ (1/s; symlog, linear within ±10)")
     ax[0].set_ylabel("Im λ / 2π (kHz)")
     ax[0].set_ylim(bottom=0)
@@ -219,6 +260,7 @@ def root_locus_figure(locus: RootLocus):
     ax[2].axhline(SELF_EXCITED_GROWTH_1_S, color="tab:red", lw=0.8, ls=":",
                   label=f"self-excited from {SELF_EXCITED_GROWTH_1_S:g} 1/s")
     ax[2].set_yscale("symlog", linthresh=10.0)
+    _symlog_ticks(ax[2], upper.real, "y")
     ax[2].set_xlabel(locus.key)
     ax[2].set_ylabel("growth rate Re λ (1/s; symlog)")
     ax[2].set_title("(c) growth rates", fontsize=9)
