@@ -278,8 +278,9 @@ def test_axes_show_readable_units():
 
     assert axis_scale("implant.head_radius_m") == (2e3, "head diameter 2R_b (mm)")
     assert axis_scale("implant.radial_clearance_m") == (1e6, "implant.radial_clearance (µm)")
-    assert axis_scale("f0_stance_Hz") == (1e-3, "f0_stance (kHz)")
-    assert axis_scale("peak_pressure_Pa") == (1e-6, "peak_pressure (MPa)")
+    assert axis_scale("f0_stance_Hz") == (1e-3, "median stance squeak f0 (kHz)")
+    assert axis_scale("peak_pressure_Pa") == (1e-6, "peak contact pressure (MPa)")
+    assert axis_scale("critical_friction") == (1.0, "critical friction")
     assert axis_scale("friction.static") == (1.0, "friction.static")
 
 

@@ -34,6 +34,20 @@ SMALL_LENGTHS = ("radial_clearance_m", "penetration_m")            # tens of µm
 STIFF = ("youngs_modulus_Pa",)
 
 
+# result columns in words (their units follow from the name); anything else keeps its name
+COLUMN_NAMES = {
+    "squeak_s": "self-excited squeak time", "f0_median": "median squeak f0", "f0_stance": "median stance squeak f0",
+    "f0_swing": "median swing squeak f0", "f0_dominant": "dominant squeak f0",
+    "f0_dominant_stance": "dominant stance f0", "f0_dominant_swing": "dominant swing f0",
+    "sounding_s": "sounding time", "f0_p5": "f0, 5th percentile", "f0_p95": "f0, 95th percentile",
+    "max_penetration": "largest penetration", "peak_pressure": "peak contact pressure",
+    "max_moment": "largest moment |M|", "min_edge_margin": "smallest margin to the rim",
+    "sliding_distance": "sliding distance per cycle", "wear": "Archard wear index",
+    "critical_friction": "critical friction", "linear_critical_friction": "critical friction (linear map)",
+    "onset_frequency": "pitch at the onset", "onset_time": "onset instant in the gait",
+}
+
+
 def axis_scale(key: str) -> tuple[float, str]:
     """The factor and axis label that show a config key or result column in readable units
     (lengths in mm, clearance and penetration in µm, f0 in kHz, pressure in MPa)."""
@@ -47,8 +61,9 @@ def axis_scale(key: str) -> tuple[float, str]:
     else:
         suffix, unit = next(((s, u) for s, u in COLUMN_UNITS if key.endswith(s)), ("", ""))
         name = key[: -len(suffix)] if suffix else key
+        name = COLUMN_NAMES.get(name, COLUMN_NAMES.get(key, name))
     if not unit:
-        return 1.0, key
+        return 1.0, name
     factor, shown = READABLE.get(unit, (1.0, unit))
     if key.endswith(SMALL_LENGTHS):
         factor, shown = 1e6, "µm"
@@ -100,7 +115,7 @@ def head_size_law(rows: list[dict], keys: list[str], fits: list[dict]):
             lo, hi = fit["exponent_ci95"]
             ax.plot(2e3 * grid, fit["prefactor"] * grid ** fit["exponent"] / 1e3, "-", color=color, lw=1.2, alpha=0.8)
             handles.append(Line2D([], [], color=color, lw=1.2, label=(
-                f"   fit: f ∝ D^{fit['exponent']:.2f} (95 %: {lo:.2f} to {hi:.2f})")))
+                f"   fit: f ∝ $D^{{{fit['exponent']:.2f}}}$ (95 %: {lo:.2f} to {hi:.2f})")))
     if unfitted:
         handles.append(Line2D([], [], ls="none", label="markers without a line: fewer than 3 head sizes "
                               "squeak in that phase, no power law fitted"))
@@ -156,18 +171,27 @@ def squeak_map(rows: list[dict], keys: list[str]):
     if len(xs) >= 2 and len(ys) >= 2 and np.isfinite(f0).sum() >= 4:
         from matplotlib.ticker import MaxNLocator
 
-        # Unlabelled contours at a stated step: labels would land on the cells' own numbers.
+        # labelled contours under the cells' own numbers (which sit in white boxes above them)
         levels = MaxNLocator(6).tick_values(np.nanmin(f0) / 1e3, np.nanmax(f0) / 1e3)
         step_kHz = float(levels[1] - levels[0])
-        ax.contour(np.arange(len(xs)) + 0.5, np.arange(len(ys)) + 0.5, f0 / 1e3, levels=levels, colors="k",
-                   linewidths=0.8, alpha=0.6)
+        lines = ax.contour(np.arange(len(xs)) + 0.5, np.arange(len(ys)) + 0.5, f0 / 1e3, levels=levels, colors="k",
+                           linewidths=0.8, alpha=0.6, zorder=2)
+        # each level's label where its line runs farthest from every cell's number
+        centers = np.array([(j + 0.5, i + 0.5) for i in range(len(ys)) for j in range(len(xs))])
+        spots = []
+        for segments in lines.allsegs:
+            points = np.vstack([seg for seg in segments if len(seg)] or [np.empty((0, 2))])
+            if points.size:
+                clearance = np.min(np.linalg.norm(points[:, None, :] - centers[None], axis=2), axis=1)
+                spots.append(tuple(points[int(np.argmax(clearance))]))
+        ax.clabel(lines, fmt=lambda v: f"{v:g} kHz", fontsize=7, inline=True, inline_spacing=3, manual=spots)
     for i in range(len(ys)):
         for j in range(len(xs)):
             pitch = f"{f0[i, j] / 1e3:.2f} kHz" if np.isfinite(f0[i, j]) else ""
             text = ("error" if state[i, j] == -1 else "silent" if state[i, j] == 0
                     else f"rings {pitch}".strip() if state[i, j] == 1 else pitch or "squeaks")
-            ax.text(j + 0.5, i + 0.5, text, ha="center", va="center", fontsize=8,
-                    bbox={"boxstyle": "round,pad=0.2", "fc": "w", "ec": "none", "alpha": 0.8})
+            ax.text(j + 0.5, i + 0.5, text, ha="center", va="center", fontsize=8, zorder=3,
+                    bbox={"boxstyle": "round,pad=0.2", "fc": "w", "ec": "none", "alpha": 0.9})
     (fx, label_x), (fy, label_y) = axis_scale(kx), axis_scale(ky)
     ax.set_xticks(np.arange(len(xs)) + 0.5, [f"{fx * v:.4g}" for v in xs])
     ax.set_yticks(np.arange(len(ys)) + 0.5, [f"{fy * v:.4g}" for v in ys])
@@ -175,7 +199,7 @@ def squeak_map(rows: list[dict], keys: list[str]):
     ax.set_ylabel(label_y)
     title = ("Does it squeak? red: self-excited squeak, amber: ringing (a tone friction does not feed),\n"
              "green: silent, grey: the case failed; dominant f0 written per cell"
-             + (f"; contours every {step_kHz:g} kHz" if step_kHz else ""))
+             + (f"; its contours every {step_kHz:g} kHz" if step_kHz else ""))
     if held:
         title += "\nheld: " + ", ".join(f"{k} = {v}" for k, v in held.items())
     ax.set_title(title, fontsize=9)
@@ -212,8 +236,8 @@ def critical_friction_figure(critical_rows: list[dict], keys: list[str]):
     ax.set_ylabel(f"critical {coefficient}")
     ax.set_ylim(bottom=0)
     ax.set_title(f"{coefficient[0].upper()}{coefficient[1:]} at which squeaking starts, per design")
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
-    fig.subplots_adjust(left=0.1, right=0.62, bottom=0.11, top=0.92)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), frameon=False, ncol=3, fontsize=8)
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.25, top=0.92)
     return fig
 
 
@@ -232,5 +256,11 @@ def columns_figure(rows: list[dict], keys: list[str], x: str, y: str):
     if any(line.get_label() and not line.get_label().startswith("_") for line in ax.lines):
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, fontsize=8)
         fig.subplots_adjust(right=0.68)
-    ax.set_title(f"{y} against {x}")
+    ax.set_title(f"{_quantity(label_y)} against {_quantity(label_x)}")
+    ax.grid(True, alpha=0.3)
     return fig
+
+
+def _quantity(label: str) -> str:
+    """An axis label without its unit, for a title: 'head diameter 2R_b (mm)' -> 'head diameter 2R_b'."""
+    return label.rsplit(" (", 1)[0] if label.endswith(")") else label
