@@ -112,17 +112,19 @@ def figure(sets: list[F0Set], table: dict):
     ax.invert_yaxis()
     ax.legend(handles=[Line2D([], [], color=c, lw=6, label=k) for k, c in SETTING_COLORS.items()]
               + [Line2D([], [], color="k", marker="D", lw=0, label="single published value")],
-              loc="lower left", bbox_to_anchor=(0.0, 1.06), ncol=4, frameon=False, borderaxespad=0.0)
+              loc="upper left", bbox_to_anchor=(0.005, 0.93), fontsize=8, frameon=True, framealpha=0.9, edgecolor="none",
+              title="published", title_fontsize=8)      # in the empty low-frequency corner, beside the published rows
     for row, kind in enumerate(kinds):
         tracks = fig.add_subplot(grid[row, 1])
         for s in (s for s in sets if s.kind == kind and s.f0_Hz.size):
             tracks.plot(s.time_s, s.f0_Hz / 1e3, ".", ms=2.5, color=own[s.label], label=s.label)
         tracks.set_xlabel("time in the gait cycle (s)" if kind == "run" else "time in the recording (s)")
         tracks.set_ylabel("f0 (kHz)")
-        tracks.set_ylim(bottom=0)
+        top = max((float(np.nanmax(s.f0_Hz)) for s in sets if s.kind == kind and s.f0_Hz.size), default=1e3)
+        tracks.set_ylim(0, 1.12 * top / 1e3)            # a steady tone stays off the frame
         tracks.set_title(f"f0 over time, {kind}s (sounding frames)")
         if tracks.lines:
-            tracks.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, markerscale=4)
+            tracks.legend(loc="lower right", fontsize=8, frameon=True, framealpha=0.9, edgecolor="none", markerscale=4)
     return fig
 
 

@@ -243,12 +243,12 @@ def spectrogram_f0(spec, track, verdict, title: str, unit: str):
         handles.append(Line2D([], [], marker=marker, mfc="none", mec="k", ls="none",   # visible on white
                               label="f0 track" if k == 1 else f"{k} × f0"))
     for i, (a0, a1) in enumerate(verdict.intervals_s):
-        ax.axvspan(a0, a1, ymin=0.975, ymax=1.0, color="lime", label="sounds" if i == 0 else None)
+        ax.axvspan(a0, a1, ymin=0.975, ymax=1.0, color="#5fae6e", label="sounds" if i == 0 else None)
     if verdict.squeak is not None and np.any(verdict.sounding != verdict.squeak):
         # only part of the tone is a squeak: mark that part beneath the sounding band
         squeak_runs = [(s0, e0) for s0, e0, on in runs(verdict.squeak) if on]
         for i, (s0, e0) in enumerate(squeak_runs):
-            ax.axvspan(track.time_s[s0], track.time_s[e0 - 1], ymin=0.95, ymax=0.975, color="red",
+            ax.axvspan(track.time_s[s0], track.time_s[e0 - 1], ymin=0.95, ymax=0.975, color="#c8553d",
                        label="self-excited (a squeak)" if i == 0 else None)
     top = spec.frequency_Hz[-1] / 1e3
     if voiced.size:
