@@ -68,7 +68,7 @@ def stance_window(skip_scipy: bool) -> None:
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))   # the test oracle
     from reference_model import ReferenceModel
 
-    cfg = resolve_config()
+    cfg = resolve_config(overrides=["solver.method=rkf45"])      # the explicit method, as scipy's RK45
     before = squeaklab.simulate(cfg, duration_s=WINDOW_START_S)
     y0 = np.concatenate([before.position_m[-1], before.velocity_m_s[-1]])
     impact = float(before.impact_velocity_m_s[-1])
@@ -85,12 +85,12 @@ def stance_window(skip_scipy: bool) -> None:
           f"rejected, {md['wall_time_s']:.3f} s, {compiled_us:.3f} us/accepted step")
     if skip_scipy:
         return
-    table, knots_per_s = gait_from_config(cfg["gait"]).forcing_table()
+    table, knots_per_s = gait_from_config(cfg.gait).forcing_table()
     rhs = ReferenceModel(cfg, table, knots_per_s, impact)
-    atol = np.r_[[cfg["solver"]["atol_position_m"]] * 3, [cfg["solver"]["atol_velocity_m_s"]] * 3]
+    atol = np.r_[[cfg.solver.atol_position_m] * 3, [cfg.solver.atol_velocity_m_s] * 3]
     start = time.perf_counter()
     sol = solve_ivp(rhs, (WINDOW_START_S, WINDOW_START_S + WINDOW_S), y0, method="RK45",
-                    rtol=cfg["solver"]["rtol"], atol=atol)
+                    rtol=cfg.solver.rtol, atol=atol)
     wall = time.perf_counter() - start
     steps = sol.t.size - 1
     scipy_us = 1e6 * wall / steps

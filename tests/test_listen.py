@@ -175,7 +175,7 @@ def _truncated_wav(path):
 
 
 @pytest.mark.parametrize("make, args, fragment", [
-    (lambda p: (p / "t.txt").write_text("no audio") or p / "t.txt", [], "not a readable audio file"),
+    (lambda p: ((p / "t.txt").write_text("no audio"), p / "t.txt")[1], [], "not a readable audio file"),
     (lambda p: soundfile.write(p / "n.wav", np.r_[np.zeros(100), np.nan, np.zeros(30000)], 48000,
                                subtype="FLOAT") or p / "n.wav", [], "NaN or infinite"),
     (lambda p: soundfile.write(p / "l.wav", 0.1 * np.ones(8000), 8000) or p / "l.wav", [], "below 16000 Hz"),

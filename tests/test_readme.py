@@ -4,8 +4,12 @@ in one fresh folder, and every Python block runs; what they write is ignored by 
 Only the size changes: commands that take ``--set`` get ``gait.period_s=0.1`` added (a
 100 ms cycle); the commands are otherwise the README's own. They run in this process through
 the command line's own entry point (``squeaklab.cli.main.main``), each with its output
-captured, so that the compiled core is loaded once. ``patient.wav``, the one input the README
-assumes, is made here: a 2.5 kHz squeak with two harmonics in noise.
+captured, so that the compiled core is loaded once. The README assumes no input of its own:
+its recording is a WAV an earlier example wrote.
+
+A shell line that ends in ``# -> TEXT`` runs at full size, as written, and its output must
+contain TEXT (``...`` matches anything, as in doctest): the numbers the README quotes are the
+ones the command prints.
 """
 import ast
 import doctest
@@ -16,9 +20,7 @@ import subprocess
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 import pytest
-import soundfile
 
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text()
@@ -37,19 +39,19 @@ def shell_commands() -> list[str]:
     return lines
 
 
+def shown_output(line: str) -> str | None:
+    """What a shell line says it prints (``# -> TEXT``), or None."""
+    found = SHOWS.search(line)
+    return found.group(1).strip() if found else None
+
+
 def smaller(line: str) -> str:
     words = shlex.split(line, comments=True)
-    if len(words) >= 2 and words[0] == "squeaklab" and words[1] in TAKES_SET:
+    if (len(words) >= 2 and words[0] == "squeaklab" and words[1] in TAKES_SET
+            and shown_output(line) is None):
         words += SMALL
     text = shlex.join(words)
     return text.replace("' > '", " > ").replace(" '>' ", " > ")
-
-
-def _patient_wav(path: Path, fs: int = 48_000, seconds: float = 4.0) -> None:
-    t = np.arange(int(fs * seconds)) / fs
-    tone = sum(0.3 / h * np.sin(2 * np.pi * 2500 * h * t) for h in (1, 2, 3))
-    noise = 0.01 * np.random.default_rng(1).standard_normal(t.size)
-    soundfile.write(path, (tone + noise).astype(np.float32), fs)
 
 
 def test_the_readme_has_examples_to_run():
@@ -104,11 +106,10 @@ def readme(tmp_path_factory) -> ReadmeRun:
     """Every example run once, in order, in a fresh folder: the shell lines, then the Python
     blocks (each as a script; a statement with ``# -> ...`` is evaluated and its repr kept)."""
     folder = tmp_path_factory.mktemp("readme")
-    _patient_wav(folder / "patient.wav")
     previous = Path.cwd()
     os.chdir(folder)
     try:
-        commands = [(command, *run_line(command)) for command in map(smaller, shell_commands())]
+        commands = [(smaller(line), *run_line(smaller(line)), shown_output(line)) for line in shell_commands()]
         shown = []
         namespace = {"__name__": "__main__"}
         for lang, body in BLOCKS:
@@ -127,9 +128,18 @@ def readme(tmp_path_factory) -> ReadmeRun:
 
 
 def test_every_shell_example_runs_in_order(readme):
-    for command, code, _, stderr in readme.commands:
+    for command, code, _, stderr, _ in readme.commands:
         assert code == 0, f"{command}\n{stderr}"
         assert "warning" not in stderr.lower(), f"{command}\n{stderr}"
+
+
+def test_every_shell_example_prints_what_the_readme_says(readme):
+    checker = doctest.OutputChecker()
+    shown = [(command, stdout, expected) for command, _, stdout, _, expected in readme.commands if expected]
+    assert len(shown) >= 4
+    for command, stdout, expected in shown:
+        assert any(checker.check_output(f"...{expected}...\n", line + "\n", doctest.ELLIPSIS)
+                   for line in stdout.splitlines()), f"{command}\n  README shows {expected}\n  it printed {stdout}"
 
 
 def test_every_python_block_shows_what_it_says(readme):
@@ -146,8 +156,6 @@ def test_what_the_readme_writes_is_ignored_by_git(readme):
     (``audio_out/`` is tracked for its .gitkeep: the WAVs in it must be ignored)."""
     written = []
     for path in sorted(readme.folder.iterdir()):
-        if path.name == "patient.wav":
-            continue
         if path.name == "audio_out":
             written += [f"audio_out/{p.name}" for p in path.iterdir()]
         else:
