@@ -76,6 +76,13 @@ def _say(text: str) -> None:
     typer.echo(text)
 
 
+def _say_folder(path: Path, lines: list[str]) -> None:
+    """A command's result lines, then the folder it wrote and what is in it."""
+    for line in lines:
+        _say(line)
+    _say(f"wrote {path}/ ({', '.join(sorted(p.name for p in path.iterdir()))})")
+
+
 def _progress(label: str, quiet: bool, unit: str = "steps"):
     if quiet:
         return None
@@ -230,9 +237,7 @@ def stability_command(
     path, lines = stability_report(source, overrides=overrides, out=out, points=points, run_path=run_path,
                                    critical_friction=critical_friction, target_static_friction=target_static_friction,
                                    modes_at_s=modes_at_s, overwrite=overwrite)
-    for line in lines:
-        _say(line)
-    _say(f"wrote {path}/ ({', '.join(sorted(p.name for p in path.iterdir()))})")
+    _say_folder(path, lines)
 
 
 @app.command("structure")
@@ -249,9 +254,7 @@ def structure_command(
     from squeaklab.report.structure_report import structure_report
 
     path, lines = structure_report(source, overrides=overrides, out=out, overwrite=overwrite)
-    for line in lines:
-        _say(line)
-    _say(f"wrote {path}/ ({', '.join(sorted(p.name for p in path.iterdir()))})")
+    _say_folder(path, lines)
 
 
 @app.command("compile")
