@@ -380,3 +380,36 @@ def test_a_structure_files_content_is_part_of_a_designs_identity(tmp_path, two_b
     arrays = dict(np.load(two_body))
     save(path, **{**arrays, "K": 2 * arrays["K"]})
     assert config_hash(resolve_config(overrides=as_matrices(path))) != before
+
+
+# --- everything the compliant stem does, a structure does -------------------------------------------
+
+def test_a_structures_output_node_is_the_motion_a_run_records_as_the_stems():
+    """stem.output_node = head records the head's own motion as the stem's (the same node);
+    the default, the load node (the femur), moves otherwise."""
+    at_head = squeaklab.simulate(overrides=["stem.model=beam", "stem.output_node=head", "stem.mode_cutoff_Hz=5000"],
+                                 duration_s=0.01)
+    assert np.allclose(at_head.stem_position_m, at_head.position_m, rtol=0, atol=1e-15)
+    assert np.allclose(at_head.stem_acceleration_m_s2, at_head.acceleration_m_s2, rtol=1e-9,
+                       atol=1e-9 * np.abs(at_head.acceleration_m_s2).max())
+    at_load = squeaklab.simulate(overrides=["stem.model=beam", "stem.mode_cutoff_Hz=5000"], duration_s=0.01)
+    assert not np.allclose(at_load.stem_position_m, at_load.position_m, atol=1e-9)
+
+
+def test_a_beam_stem_through_every_command(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    beam = ["--set", "stem.model=beam", "--set", "stem.mode_cutoff_Hz=10000"]
+    short = ["--set", "gait.period_s=0.15"]
+    for method in ("rkf45", "rosenbrock"):
+        result = run_cli("simulate", *beam, *short, "--set", f"solver.method={method}", "-q", "-o", f"{method}.npz")
+        assert result.exit_code == 0 and "beam stem (titanium" in result.stdout, result.output
+    result = run_cli("analyze", "rosenbrock.npz", "--body", "stem", "-q")
+    assert result.exit_code == 0 and result.stdout.count("stem vibration:") == 1, result.output
+    assert (tmp_path / "rosenbrock-stem-report" / "figures" / "stem_motion.png").is_file()
+    assert run_cli("listen", "rosenbrock.npz", "--body", "stem").exit_code == 0
+    assert (tmp_path / "audio_out" / "rosenbrock-stem.wav").is_file()
+    result = run_cli("stability", *beam, "--set", "friction.law=coulomb", "--points", "50", "--critical-friction",
+                     "--modes-at", "0.3", "--out", "map")
+    assert result.exit_code == 0, result.output
+    assert "critical friction.dynamic" in result.stdout and "(mode coupling)" in result.stdout
+    assert {"root_locus.png", "modes.csv", "modes.png", "stability.png"} <= {p.name for p in (tmp_path / "map").iterdir()}
