@@ -81,7 +81,7 @@ def test_modes_at_past_the_cycle_says_which_instant_it_used(tmp_path):
     ("implant.head_radius_m", "16", "(16 mm is 0.016 m)"),
     ("implant.radial_clearance_m", "50", "(50 µm is 5e-05 m)"),
 ])
-def test_a_length_in_mm_or_um_says_what_it_is_in_metres(tmp_path, key, value, hint):
+def test_a_length_in_mm_or_um_says_what_it_is_in_meters(tmp_path, key, value, hint):
     line = assert_one_line_error(run_cli("simulate", "--set", f"{key}={value}", "-o", tmp_path / "r.npz"), hint)
     assert "must be a number in" in line
 

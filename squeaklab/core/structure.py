@@ -2,7 +2,7 @@
 
 The head is rigidly one of the structure's nodes. ``inputs.structure`` reduces the structure
 (mass M with the head's mass at its node, stiffness K, damping C, the gait load's matrix B and
-gravity G) to the coordinates x = [p, eta]: the head centre's position p and m modal
+gravity G) to the coordinates x = [p, eta]: the head center's position p and m modal
 coordinates eta of the structure with the head held (Craig-Bampton: the static response to a
 head displacement, plus the fixed-interface modes). In them
 

@@ -2,7 +2,7 @@
 Euler-Bernoulli frame elements (axial, torsion, bending in two planes; circular sections),
 the head a point mass at the neck's tip, the shaft in a femur body that carries the gait load.
 
-Geometry, in the cup frame with the head centre at the origin: the shaft runs along
+Geometry, in the cup frame with the head center at the origin: the shaft runs along
 ``stem.axis`` (distal to proximal) and ends at the shoulder; the neck leaves the shoulder in
 the plane of ``stem.axis`` and ``stem.bending_axis`` at ``stem.ccd_angle_deg`` to the shaft
 (180: a straight stem) and ends at the head. The femur body is a point mass whose rotation
@@ -11,7 +11,7 @@ freedom. The shaft sits in it
 
 - ``support = "clamped"``: rigidly at the shaft's distal end (a potted stem on a simulator);
 - ``support = "bone"``: along its whole length on a Winkler foundation of
-  ``bone_stiffness_N_m2`` (per metre of shaft, in every direction; k r^2 in torsion), the
+  ``bone_stiffness_N_m2`` (per meter of shaft, in every direction; k r^2 in torsion), the
   consistent foundation matrix of the elements' own shape functions.
 
 Soft tissue (``tissue_stiffness_N_m``, ``tissue_damping_N_s_m``) is a spring-damper from the
@@ -89,7 +89,7 @@ def element_rotation(start: np.ndarray, end: np.ndarray, reference: np.ndarray) 
 
 def stem_nodes(stem) -> tuple[np.ndarray, int, int]:
     """Node positions (k, 3), m, from the distal end up the shaft to the shoulder, then along the
-    neck to the head centre (the origin); and the elements of shaft and neck."""
+    neck to the head center (the origin); and the elements of shaft and neck."""
     directions = stem_directions(stem.axis, stem.bending_axis)
     axis, bending = directions[0], directions[1]
     tilt = math.pi - math.radians(stem.ccd_angle_deg)      # the neck's angle off the shaft's axis

@@ -171,7 +171,7 @@ SCHEMA: tuple[Field, ...] = (
        0.0, 0.5, open_high=True),
     _f("stem", "density_kg_m3", None, "beam: the alloy's density (default: the material's)", 500.0, 25_000.0,
        "kg/m3"),
-    _f("stem", "neck_length_m", 0.035, "beam: shoulder to head centre", 0.005, 0.2, "m"),
+    _f("stem", "neck_length_m", 0.035, "beam: shoulder to head center", 0.005, 0.2, "m"),
     _f("stem", "neck_diameter_m", 0.012, "beam: the neck's diameter (a 12/14 taper)", 0.002, 0.05, "m"),
     _f("stem", "shaft_length_m", 0.13, "beam: the shaft's length, shoulder to distal tip", 0.02, 0.5, "m"),
     _f("stem", "shaft_diameter_m", 0.013, "beam: the shaft's mean diameter", 0.003, 0.06, "m"),
@@ -180,7 +180,7 @@ SCHEMA: tuple[Field, ...] = (
     _s("stem", "support", "bone", "beam: bone (the shaft on a Winkler foundation along its length, as a "
        "cementless stem in the femur) or clamped (at its distal end, a potted stem on a simulator)",
        STEM_SUPPORTS),
-    _f("stem", "bone_stiffness_N_m2", 1.3e10, "beam, support = bone: the foundation's stiffness per metre of "
+    _f("stem", "bone_stiffness_N_m2", 1.3e10, "beam, support = bone: the foundation's stiffness per meter of "
        "shaft (Vesic's beam-on-solid estimate for cortical bone, docs/model.md)", 1e6, 1e13, "N/m2"),
     _f("stem", "femur_mass_kg", 0.5, "beam: the femur body the shaft sits in, which carries the gait load",
        0.01, 50.0, "kg"),
@@ -269,7 +269,7 @@ def _coerce_vector(field: Field, value) -> tuple[float, float, float]:
     return vector
 
 
-# a length typed in millimetres or micrometres where metres are asked for
+# a length typed in millimeters or micrometers where meters are asked for
 _UNIT_SLIPS = {"m": (("mm", 1e-3), ("µm", 1e-6))}
 
 

@@ -3,15 +3,15 @@ checked, and reduced to what the compiled core integrates (``core.structure.Stru
 
 A structure is linear, in SI units and the cup frame's axes, with n physical degrees of freedom
 q (``StructureModel``): mass M (without the head: its mass is added at its node), stiffness K,
-damping C (or modal damping on the structure's own modes), the head centre's three
+damping C (or modal damping on the structure's own modes), the head center's three
 translations ``head_dofs`` and the gait load's point of action ``load_dofs``:
 
     M q'' + C q' + K (q - q0) = B F(t) + g G + [F_contact at head_dofs],
 
-with q0 the unstretched position (the head at the cup's centre), so that at rest the structure
+with q0 the unstretched position (the head at the cup's center), so that at rest the structure
 carries the load to the head, as the compliant stem does.
 
-``reduce`` makes it Craig-Bampton coordinates x = [p, eta]: p the head centre (the interface)
+``reduce`` makes it Craig-Bampton coordinates x = [p, eta]: p the head center (the interface)
 and eta the structure's modes with the head held, up to ``stem.mode_cutoff_Hz`` (the static
 response to the head's motion is kept whole, so the load path is exact at any cutoff).
 """
@@ -318,7 +318,7 @@ def reduce(model: StructureModel, head_mass_kg: float, gravity_m_s2: float, damp
            cutoff_Hz: float, output_node: str) -> Reduction:
     """Craig-Bampton: q = [I; Psi] p + [0; Phi] eta, Psi = -K_rr^-1 K_rh (the static response to
     the head's motion) and Phi the modes of (K_rr, M_rr) below ``cutoff_Hz`` (modal mass: the mass a
-    head translation carries, so eta is about a mass-weighted displacement in metres). Then the core's
+    head translation carries, so eta is about a mass-weighted displacement in meters). Then the core's
     x'' = M^-1 (-K x - C x' + B F + g G + [F_head; 0]) in these coordinates."""
     from scipy.linalg import eigh
 
@@ -338,7 +338,7 @@ def reduce(model: StructureModel, head_mass_kg: float, gravity_m_s2: float, damp
     phi, frequencies = phi[:, kept], frequencies[kept]
     m = phi.shape[1]
     # each mode scaled to a modal mass of what a head translation carries (the whole structure,
-    # when it is free): eta is then about the mass-weighted displacement, metres, so the position
+    # when it is free): eta is then about the mass-weighted displacement, meters, so the position
     # tolerance means for it what it means for the head
     carried = np.r_[np.eye(3)[2], psi[:, 2]]
     order = np.r_[head, rest]

@@ -84,7 +84,7 @@ def shapes_figure(setup, modes: FreeModes):
                 label="at rest")
         moved = nodes + scale * motion
         ax.plot(1e3 * moved @ side, 1e3 * moved @ axis, "-o", color="tab:red", ms=2.5, lw=1.4, label="mode shape")
-        ax.plot(0.0, 0.0, "o", ms=9, mfc="white", mec="k", label="head centre at rest")
+        ax.plot(0.0, 0.0, "o", ms=9, mfc="white", mec="k", label="head center at rest")
         femur = modes.shapes[list(model.load_dofs), k] * scale
         middle = nodes[: max(2, nodes.shape[0] // 2)].mean(axis=0)    # drawn beside the shaft it holds
         ax.annotate("", xy=(1e3 * (middle + femur) @ side, 1e3 * (middle + femur) @ axis),
