@@ -343,3 +343,19 @@ def test_frictionless_runs_never_squeak(period_s, kind, frictionless_run):
            else squeaklab.simulate({"friction": {"law": "none"}, "gait": {"period_s": period_s}}))
     s = squeak_summary(run)
     assert not s.squeaks and s.whole.kind == kind and s.whole.squeak_s == 0.0
+
+
+def test_welch_psd_is_scipys_welch_for_frames_without_their_own_mean():
+    """Tones on the frame grid (whole cycles per 20 ms frame): every frame has the signal's
+    mean, so the per-frame detrend of scipy.signal.welch and our global one agree exactly."""
+    from scipy.signal import welch
+
+    from squeaklab.analysis.spectral import welch_psd
+
+    fs = 200_000.0
+    t = np.arange(int(0.3 * fs)) / fs
+    x = np.column_stack([np.sin(2 * np.pi * 2500 * t), 0.3 * np.cos(2 * np.pi * 6050 * t), np.zeros_like(t)])
+    freqs, psd = welch_psd(x, fs, 0.02, max_frequency_Hz=fs / 2)
+    ref_f, ref = welch(x, fs=fs, nperseg=4000, axis=0)
+    assert np.array_equal(freqs, ref_f)
+    assert np.allclose(psd, ref.sum(axis=1), rtol=1e-9, atol=1e-12 * ref.max())

@@ -70,6 +70,18 @@ def spectrograms(signal, fs: float, t0: float = 0.0, window_s: float = WINDOW_S,
                                    1.0 / resolution, floor) for p in psds]
 
 
+def welch_psd(signal, fs: float, window_s: float, overlap: float = 0.5,
+              max_frequency_Hz: float = AUDIBLE_MAX_HZ) -> tuple[np.ndarray, np.ndarray]:
+    """Welch's averaged PSD of (N,) or (N, channels), the channels' powers summed: the mean of
+    the spectrogram's frames (periodic Hann, one-sided, density scaling; scipy.signal.welch's
+    estimate for a signal whose frames have the whole signal's mean, without importing
+    scipy.signal). Returns (frequencies Hz, PSD in unit^2/Hz)."""
+    x = np.asarray(signal, dtype=float)
+    x = x[:, None] if x.ndim == 1 else x
+    _, freqs, psds, _, _ = _channel_psds(x, fs, window_s, overlap, max_frequency_Hz)
+    return freqs, sum(psds).mean(axis=1)
+
+
 def _channel_psds(x: np.ndarray, fs: float, window_s: float, overlap: float, max_frequency_Hz: float):
     """One-sided PSD (power of the negative frequencies folded in) of periodic-Hann frames
     centered every hop, only frames wholly inside the signal; per channel."""

@@ -11,10 +11,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import welch
-
 from .bands import squeak_f0_band
 from .record import Record
+from .spectral import welch_psd
 from .vibration import Vibration, highpass
 
 SPECTRUM_WINDOW_S = 0.02          # Welch segments: 50 Hz resolution, as the f0 track's frames
@@ -69,8 +68,7 @@ def stem_motion(run, vibration: Vibration, label: str) -> tuple[StemMotion, Stem
     head_acceleration = highpass(run.acceleration_m_s2[s:], fs)
     stem_acceleration = highpass(run.stem_acceleration_m_s2[s:], fs)
 
-    frequencies, psd = welch(force_hp, fs=fs, nperseg=min(force_hp.shape[0], int(SPECTRUM_WINDOW_S * fs)), axis=0)
-    total_psd = psd.sum(axis=1)
+    frequencies, total_psd = welch_psd(force_hp, fs, min(SPECTRUM_WINDOW_S, force_hp.shape[0] / fs))
     low, high = squeak_f0_band(fs)
     band = (frequencies >= low) & (frequencies <= high)
     dominant = float(frequencies[band][np.argmax(total_psd[band])]) if band.any() and total_psd[band].any() else np.nan
