@@ -390,7 +390,7 @@ def stability_report(source=None, *, overrides=None, out, points: int = DEFAULT_
                      f"{s['max_growth_rate_1_s']:.3g} 1/s at t = {s['max_growth_time_s']:.3f} s{where}")
     else:
         lines.append(f"stable over the whole gait; the least stable mode decays at "
-                     f"{-s['max_growth_rate_1_s']:.3g} 1/s (t = {s['max_growth_time_s']:.3f} s{where})")
+                     f"{-s['max_growth_rate_1_s']:.3g} 1/s at t = {s['max_growth_time_s']:.3f} s{where}")
     mechanisms = s["self_excited_mechanism_fraction"]
     if any(mechanisms.values()):
         lines.append("self-excited by " + ", ".join(f"{name} over {100 * share:.1f} % of the gait"
