@@ -413,3 +413,23 @@ def test_a_beam_stem_through_every_command(tmp_path, monkeypatch):
     assert result.exit_code == 0, result.output
     assert "critical friction.dynamic" in result.stdout and "(mode coupling)" in result.stdout
     assert {"root_locus.png", "modes.csv", "modes.png", "stability.png"} <= {p.name for p in (tmp_path / "map").iterdir()}
+
+
+def test_a_large_structure_is_drawn_by_its_named_nodes(tmp_path):
+    """120 DOFs (a chain of 40 masses): the mode figure lists the named nodes' rows, not all."""
+    import struct
+
+    nodes = 40
+    n = 3 * nodes
+    stiffness = np.zeros((n, n))
+    for i in range(nodes - 1):
+        a, b = 3 * i + np.arange(3), 3 * (i + 1) + np.arange(3)
+        for block, sign in ((np.ix_(a, a), 1), (np.ix_(b, b), 1), (np.ix_(a, b), -1), (np.ix_(b, a), -1)):
+            stiffness[block] += sign * 5e8 * np.eye(3)
+    mass = np.diag(np.r_[np.zeros(3), np.full(n - 3, 0.02)])
+    path = save(tmp_path / "chain.npz", M=mass, K=stiffness, head_dofs=np.arange(3), load_dofs=np.arange(n - 3, n))
+    result = run_cli("structure", *sum((["--set", o] for o in as_matrices(path)), []), "--out", tmp_path / "s")
+    assert result.exit_code == 0, result.output
+    png = (tmp_path / "s" / "structure_modes.png").read_bytes()
+    width, height = struct.unpack(">II", png[16:24])
+    assert height < 600             # 6 named rows (head, load), not 120

@@ -18,6 +18,7 @@ from ..inputs.structure import FreeModes, Reduction, free_modes
 from .style import subplots, write_png
 
 SHAPES_SHOWN = 6                 # elastic modes in the figure
+MAX_DOF_ROWS = 60               # a matrices figure lists every DOF up to this many, else the named nodes'
 SHAPE_SCALE = 0.25               # the largest displacement drawn as this fraction of the stem's length
 
 
@@ -110,20 +111,25 @@ def _dof_figure(setup, modes: FreeModes, elastic: np.ndarray):
     from matplotlib import cm, colors
 
     model = setup.reduction.model
-    magnitude = np.abs(modes.shapes[:, elastic])
-    magnitude = magnitude / np.maximum(magnitude.max(axis=0), 1e-300)
-    fig, ax = subplots(1, 1, figsize=(8.0, 0.25 * model.size + 2.4), layout="constrained")
-    norm = colors.Normalize(0.0, 1.0)
-    ax.imshow(magnitude, aspect="auto", cmap="viridis", norm=norm, interpolation="nearest")
-    ax.set_xticks(range(elastic.size), [f"{k + 1}\n{modes.frequency_Hz[k]:.0f} Hz" for k in elastic], fontsize=7)
-    labels = [str(i) for i in range(model.size)]
+    labels = {i: str(i) for i in range(model.size)}
     for name, dofs in model.nodes().items():
         for axis_name, dof in zip("xyz", dofs):
             labels[dof] = f"{name} {axis_name} ({dof})"
-    ax.set_yticks(range(model.size), labels, fontsize=7)
+    # a large model: the named nodes' rows only (a row per DOF of 2000 would be meters tall)
+    shown = (np.arange(model.size) if model.size <= MAX_DOF_ROWS
+             else np.array(sorted({d for dofs in model.nodes().values() for d in dofs})))
+    magnitude = np.abs(modes.shapes[:, elastic])
+    magnitude = (magnitude / np.maximum(magnitude.max(axis=0), 1e-300))[shown]
+    fig, ax = subplots(1, 1, figsize=(8.0, 0.25 * shown.size + 2.4), layout="constrained")
+    norm = colors.Normalize(0.0, 1.0)
+    ax.imshow(magnitude, aspect="auto", cmap="viridis", norm=norm, interpolation="nearest")
+    ax.set_xticks(range(elastic.size), [f"{k + 1}\n{modes.frequency_Hz[k]:.0f} Hz" for k in elastic], fontsize=7)
+    ax.set_yticks(range(shown.size), [labels[int(i)] for i in shown], fontsize=7)
     ax.grid(False)
     ax.set_xlabel("elastic mode (free, head on)")
-    ax.set_title(f"{stem_label(setup.config)}\nhow much each degree of freedom moves in each free mode "
+    which = ("each degree of freedom moves" if shown.size == model.size
+             else f"the named nodes' {shown.size} of {model.size} DOFs move")
+    ax.set_title(f"{stem_label(setup.config)}\nhow much {which} in each free mode "
                  "(head on, out of the cup)", fontsize=9)
     fig.colorbar(cm.ScalarMappable(norm=norm, cmap="viridis"), ax=ax, label="|φ| relative to the mode's largest")
     return fig
