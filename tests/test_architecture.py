@@ -140,3 +140,14 @@ def test_every_command_calls_one_library_function():
         imported = [alias.name for node in ast.walk(command) if isinstance(node, ast.ImportFrom)
                     and (node.module or "").startswith("squeaklab") for alias in node.names]
         assert len(imported) == 1, (command.name, imported)
+
+
+def test_the_analysis_does_not_import_scipy_signal():
+    """``import scipy.signal`` costs about a second (it loads scipy.stats), a quarter of a whole
+    report: the analysis and the report do without it (analysis.filters, spectral.welch_psd)."""
+    import subprocess
+
+    code = ("import sys, squeaklab.analysis.run_analysis, squeaklab.report.run_report, squeaklab.analysis.stem; "
+            "print('scipy.signal' in sys.modules)")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.strip() == "False"
