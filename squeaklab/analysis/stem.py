@@ -11,12 +11,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
 from .bands import squeak_f0_band
 from .record import Record
 from .spectral import welch_psd
 from .vibration import Vibration, highpass
 
-SPECTRUM_WINDOW_S = 0.02          # Welch segments: 50 Hz resolution, as the f0 track's frames
+SPECTRUM_WINDOW_S = 0.02          # Welch segments: 50 Hz resolution, the spectrograms' frames
 
 
 @dataclass(frozen=True)

@@ -278,7 +278,8 @@ def spectrogram_axes(a):
         x.grid(False)
     ax[-1].set_xlabel("time (s)")
     s = a.axis_spectrograms[0]
-    ax[0].set_title(f"{a.vibration.body.capitalize()} acceleration per axis over the settled contact (high-passed at 150 Hz) — Hann "
+    ax[0].set_title(f"{a.vibration.body.capitalize()} acceleration per axis over the settled contact "
+                    "(high-passed at 150 Hz) — Hann "
                     f"{1e3 * s.window_s:.0f} ms, Δf = {s.resolution_Hz:.0f} Hz, {100 * s.overlap:.0f} % overlap")
     fig.subplots_adjust(left=0.07, right=0.89, bottom=0.07, top=0.95, hspace=0.12)
     _colorbar(fig, mesh, ax, "PSD (dB re 1 (m/s²)²/Hz), one scale for all three")

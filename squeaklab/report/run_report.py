@@ -78,7 +78,8 @@ def run_document(a, source: str) -> Document:
         f"Source: {source or 'in memory'}; {si(info.duration_s, 's')} at {si(info.sample_rate_Hz, 'Hz')}; "
         f"complete: {yes_no(info.complete)}.",
         f"Implant: head radius {si(imp.head_radius_m, 'm')}, radial clearance {si(imp.radial_clearance_m, 'm')}, "
-        f"{imp.material}; contact law {cfg.contact.model}; friction {friction_label(fr.law, fr.static, fr.dynamic)}; support damping {si(cfg.support.damping_N_s_m, 'N s/m')}; gait {gait}.",
+        f"{imp.material}; contact law {cfg.contact.model}; friction {friction_label(fr.law, fr.static, fr.dynamic)}; "
+        f"support damping {si(cfg.support.damping_N_s_m, 'N s/m')}; gait {gait}.",
         f"Stem: {stem_label(cfg)}; vibration analyzed: the "
         f"{a.vibration.body}'s; integrator {cfg.solver.method} (relative tolerance {cfg.solver.rtol * 1e6:g} × 10⁻⁶, "
         f"{info.accepted_steps or 0:,} accepted steps).",
