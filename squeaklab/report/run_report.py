@@ -202,6 +202,10 @@ STEM_FIGURE = ("stem_motion", "The stem against the head above 150 Hz, the force
 
 
 FIGURE_WORKERS = 2              # the machine we target has two cores
+# seconds to draw each run figure of the default cycle (benchmarks/bench_analyze.py, 2026-12-17)
+DRAW_COST_S = {"trajectory": 0.59, "sliding_track": 0.57, "contact_paths": 0.58, "stick_slip": 0.55,
+               "spectrogram_axes": 0.45, "squeak": 0.41, "penetration": 0.35, "moments_stress": 0.30,
+               "gait_inputs": 0.22, "spectrogram": 0.20, "stem_motion": 0.35}
 _RENDER: tuple | None = None     # (make_figure, folder) for the forked renderers
 
 
@@ -253,7 +257,9 @@ def _write_report(out: Path, document: Document, figures: list[tuple[str, str]],
                   summary: dict, overwrite: bool, progress=None) -> Path:
     def fill(folder: Path):
         (folder / "figures").mkdir()
-        render_figures([key for key, _ in figures], make_figure, folder, progress)
+        # the costliest first, so that two workers finish together (longest-first scheduling)
+        keys = sorted((key for key, _ in figures), key=lambda key: -DRAW_COST_S.get(key, 0.0))
+        render_figures(keys, make_figure, folder, progress)
         doc = Document(document.title, document.sections
                        + [Section("Figures", [Figure(f"figures/{key}.png", caption) for key, caption in figures])])
         (folder / "summary.json").write_text(files.to_json(summary))
