@@ -272,7 +272,7 @@ def compile_command(
     compiled = compile_all(jobs or None, progress=_progress("compile", quiet, unit="variants"))
     for variant in compiled:
         _say(f"{variant.method:10s} {variant.body + ' stem':15s} {variant.seconds:5.1f} s")
-    _say(f"compiled {len(compiled)} variants in {time.perf_counter() - start:.1f} s")
+    _say(f"compiled {len(compiled)} variant{'s' if len(compiled) != 1 else ''} in {time.perf_counter() - start:.1f} s")
 
 
 @app.command("sweep")

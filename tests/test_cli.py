@@ -129,3 +129,16 @@ def test_version_and_bare_command():
     assert bare.exit_code == 0 and "Usage: squeaklab" in bare.stdout and not bare.stderr
     helped = run_cli("simulate", "--help")
     assert helped.exit_code == 0 and "<bool>" not in helped.stdout and "--overwrite" in helped.stdout
+
+
+def test_compile_runs_each_variant_in_a_process_of_its_own(monkeypatch):
+    """`squeaklab compile` (here one variant, which the suite compiles anyway): each variant in
+    a spawned process that loads or compiles it into the shared cache, and a line per variant."""
+    from squeaklab.sweep import warmup
+
+    monkeypatch.setattr(warmup, "VARIANTS", (("rkf45", "rigid"),))
+    result = run_cli("compile", "--jobs", "1", "-q")
+    assert result.exit_code == 0, result.output
+    lines = result.stdout.splitlines()
+    assert lines[0].split()[:3] == ["rkf45", "rigid", "stem"] and lines[0].endswith(" s")
+    assert lines[1].startswith("compiled 1 variant in ")
