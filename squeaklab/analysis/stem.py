@@ -61,13 +61,12 @@ def stem_motion(run, vibration: Vibration, label: str) -> tuple[StemMotion, Stem
         return None
     fs = vibration.sample_rate_Hz
     s = vibration.start_index
-    relative = highpass(run.stem_position_m[s:] - run.position_m[s:], fs)
     force = stem_force_N(run)[s:]
-    force_hp = highpass(force, fs)
-    head_velocity = highpass(run.velocity_m_s[s:], fs)
-    stem_velocity = highpass(run.stem_velocity_m_s[s:], fs)
-    head_acceleration = highpass(run.acceleration_m_s2[s:], fs)
-    stem_acceleration = highpass(run.stem_acceleration_m_s2[s:], fs)
+    # one filter pass over the six (n, 3) series side by side (it filters each column alone)
+    relative, force_hp, head_velocity, stem_velocity, head_acceleration, stem_acceleration = np.split(highpass(
+        np.hstack([run.stem_position_m[s:] - run.position_m[s:], force, run.velocity_m_s[s:],
+                   run.stem_velocity_m_s[s:], run.acceleration_m_s2[s:], run.stem_acceleration_m_s2[s:]]), fs),
+        6, axis=1)
 
     frequencies, total_psd = welch_psd(force_hp, fs, min(SPECTRUM_WINDOW_S, force_hp.shape[0] / fs))
     low, high = squeak_f0_band(fs)

@@ -69,7 +69,11 @@ N_Y_COMPLIANT = 12
 STRUCTURE_LOAD_COLUMN = 0          # 3: the gait load's
 STRUCTURE_HEAD_FORCE_COLUMN = 3    # 3: the force on the head's
 STRUCTURE_CONSTANT_COLUMN = 6      # 1: gravity's
-STRUCTURE_EXTRA_COLUMNS = 7
+# rows: the 3 + m rows of x'' first, then these (offsets after m):
+STRUCTURE_OUT_ACCEL_ROW = 3        # 3: the output node's acceleration
+STRUCTURE_OUT_DISPLACEMENT_ROW = 6  # 3: its displacement
+STRUCTURE_HEAD_ROW = 9             # 3: the load the contact carries at rest
+STRUCTURE_STATIC_ROW = 12          # m: eta at rest; then one row of scalars (12 + 2 m)
 # in the HEAD rows and the STATIC rows (from column 0: the load's 3 first)
 STRUCTURE_HEAD_GRAVITY_COLUMN = 3
 STRUCTURE_HEAD_STIFFNESS_COLUMN = 4

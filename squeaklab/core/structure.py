@@ -27,7 +27,9 @@ from __future__ import annotations
 
 from .jit import inline_kernel
 from .layout import (STRUCTURE_CONSTANT_COLUMN as CONSTANT_COLUMN, STRUCTURE_FIXED_SIZE,
-                     STRUCTURE_HEAD_FORCE_COLUMN as HEAD_FORCE_COLUMN, STRUCTURE_LOAD_COLUMN as LOAD_COLUMN)
+                     STRUCTURE_HEAD_FORCE_COLUMN as HEAD_FORCE_COLUMN, STRUCTURE_HEAD_ROW,
+                     STRUCTURE_LOAD_COLUMN as LOAD_COLUMN, STRUCTURE_OUT_ACCEL_ROW, STRUCTURE_OUT_DISPLACEMENT_ROW,
+                     STRUCTURE_STATIC_ROW)
 
 
 @inline_kernel
@@ -38,27 +40,27 @@ def modes(structure):
 
 @inline_kernel
 def output_accel_row(m):
-    return 3 + m
+    return STRUCTURE_OUT_ACCEL_ROW + m
 
 
 @inline_kernel
 def output_displacement_row(m):
-    return 6 + m
+    return STRUCTURE_OUT_DISPLACEMENT_ROW + m
 
 
 @inline_kernel
 def head_row(m):
-    return 9 + m
+    return STRUCTURE_HEAD_ROW + m
 
 
 @inline_kernel
 def static_row(m):
-    return 12 + m
+    return STRUCTURE_STATIC_ROW + m
 
 
 @inline_kernel
 def scalars_row(m):
-    return 12 + 2 * m
+    return STRUCTURE_STATIC_ROW + 2 * m
 
 
 @inline_kernel

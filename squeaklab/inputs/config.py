@@ -14,6 +14,7 @@ a 400-digit integer) is refused before anything is computed. The ranges are gene
 from __future__ import annotations
 
 import difflib
+import functools
 import hashlib
 import math
 import numbers
@@ -409,9 +410,20 @@ class _ConfigBase:
 
 def _file_digest(path: str) -> str:
     try:
-        return hashlib.sha256(Path(path).expanduser().read_bytes()).hexdigest()
+        info = Path(path).expanduser().stat()
     except OSError:
         return "unreadable"        # the run itself says why, in its own words
+    return _digest_of(str(Path(path).expanduser().resolve()), info.st_mtime_ns, info.st_size)
+
+
+@functools.lru_cache(maxsize=32)
+def _digest_of(path: str, mtime_ns: int, size: int) -> str:
+    """A file's sha256, read once per version of it: a sweep hashes every case's config, and a
+    structure file may be 64 MiB."""
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    except OSError:
+        return "unreadable"
 
 
 Config = make_dataclass("Config", [(s, SECTION_CLASSES[s]) for s in SECTIONS], bases=(_ConfigBase,),

@@ -258,6 +258,11 @@ class StructureArrays(NamedTuple):
     velocity_rate_1_s: float
 
 
+def state_entries(m: int) -> tuple[np.ndarray, np.ndarray]:
+    """Where x = [p, eta] and x' sit in the core's state y = [p, p', eta, eta'] (m modes)."""
+    return np.r_[0:3, 6:6 + m], np.r_[3:6, 6 + m:6 + 2 * m]
+
+
 def pack(arrays: StructureArrays) -> np.ndarray:
     """The core's one square array of a structure (row and column layout: ``core.structure``)."""
     from ..core import layout as L
@@ -266,7 +271,7 @@ def pack(arrays: StructureArrays) -> np.ndarray:
     n = 6 + 2 * m
     size = L.STRUCTURE_FIXED_SIZE + 2 * m
     packed = np.zeros((size, size))
-    out_x = arrays.out_state[:, np.r_[0:3, 6:6 + m]]
+    out_x = arrays.out_state[:, state_entries(m)[0]]
 
     def x_rows(first, state, load, head, constant):
         rows = slice(first, first + state.shape[0])
@@ -276,16 +281,18 @@ def pack(arrays: StructureArrays) -> np.ndarray:
         packed[rows, n + L.STRUCTURE_CONSTANT_COLUMN] = constant
 
     x_rows(0, arrays.accel_state, arrays.accel_load, arrays.accel_head, arrays.accel_gravity)
-    x_rows(3 + m, out_x @ arrays.accel_state, out_x @ arrays.accel_load, out_x @ arrays.accel_head,
-           out_x @ arrays.accel_gravity)
-    packed[6 + m:9 + m, :n] = arrays.out_state
-    head = slice(9 + m, 12 + m)
+    x_rows(L.STRUCTURE_OUT_ACCEL_ROW + m, out_x @ arrays.accel_state, out_x @ arrays.accel_load,
+           out_x @ arrays.accel_head, out_x @ arrays.accel_gravity)
+    displacement = L.STRUCTURE_OUT_DISPLACEMENT_ROW + m
+    packed[displacement:displacement + 3, :n] = arrays.out_state
+    head = slice(L.STRUCTURE_HEAD_ROW + m, L.STRUCTURE_HEAD_ROW + m + 3)
     packed[head, 0:3] = arrays.head_load
     packed[head, L.STRUCTURE_HEAD_GRAVITY_COLUMN] = arrays.head_gravity
     packed[head, L.STRUCTURE_HEAD_STIFFNESS_COLUMN:L.STRUCTURE_HEAD_STIFFNESS_COLUMN + 3] = arrays.head_stiffness
-    packed[12 + m:12 + 2 * m, 0:3] = arrays.static_load
-    packed[12 + m:12 + 2 * m, L.STRUCTURE_STATIC_GRAVITY_COLUMN] = arrays.static_gravity
-    packed[12 + 2 * m, 0:2] = arrays.head_inverse_mass_1_kg, arrays.velocity_rate_1_s
+    static = slice(L.STRUCTURE_STATIC_ROW + m, L.STRUCTURE_STATIC_ROW + 2 * m)
+    packed[static, 0:3] = arrays.static_load
+    packed[static, L.STRUCTURE_STATIC_GRAVITY_COLUMN] = arrays.static_gravity
+    packed[L.STRUCTURE_STATIC_ROW + 2 * m, 0:2] = arrays.head_inverse_mass_1_kg, arrays.velocity_rate_1_s
     return packed
 
 
@@ -309,9 +316,7 @@ class Reduction:
 
     def state_of_x(self) -> tuple[np.ndarray, np.ndarray]:
         """Where x and x' sit in the core's state y = [p, p', eta, eta']."""
-        m = self.modes
-        x = np.r_[0:3, 6:6 + m]
-        return x, np.r_[3:6, 6 + m:6 + 2 * m]
+        return state_entries(self.modes)
 
 
 def reduce(model: StructureModel, head_mass_kg: float, gravity_m_s2: float, damping_ratio: float,
@@ -358,7 +363,7 @@ def reduce(model: StructureModel, head_mass_kg: float, gravity_m_s2: float, damp
     inverse = np.linalg.inv(m_hat)
     accel_x, accel_v = -inverse @ k_hat, -inverse @ c_hat
     accel_load, accel_head, accel_gravity = inverse @ b_hat, inverse[:, :3].copy(), inverse @ g_hat
-    positions, velocities = np.r_[0:3, 6:6 + m], np.r_[3:6, 6 + m:6 + 2 * m]
+    positions, velocities = state_entries(m)
     accel_state = np.zeros((3 + m, 6 + 2 * m))
     accel_state[:, positions], accel_state[:, velocities] = accel_x, accel_v
     out_x = transform[list(nodes[output_node]), :]

@@ -14,7 +14,7 @@ from ..base import files
 from ..base.errors import SqueaklabError
 from ..inputs.parameters import stem_label
 from ..inputs.setup import STRUCTURE_MODELS, prepare
-from ..inputs.structure import FreeModes, Reduction, free_modes
+from ..inputs.structure import FreeModes, Reduction, free_modes, write_structure
 from .style import subplots, write_png
 
 SHAPES_SHOWN = 6                 # elastic modes in the figure
@@ -153,9 +153,7 @@ def structure_report(source=None, *, overrides=None, out, overwrite: bool = Fals
     def fill(folder):
         (folder / "structure_modes.csv").write_text(modes_csv(modes))
         (folder / "structure.json").write_text(files.to_json(summary))
-        arrays = reduction.model.arrays()
-        with open(folder / "structure.npz", "wb") as fh:
-            np.savez(fh, **arrays)
+        write_structure(reduction.model, folder / "structure.npz")
         write_png(lambda: shapes_figure(setup, modes), folder / "structure_modes.png")
 
     path = files.write_folder(out, fill, overwrite=overwrite)
