@@ -1,6 +1,12 @@
-"""Two source trees of squeaklab timed side by side in one process. Prints; asserts nothing.
+"""Two source trees of squeaklab timed side by side, in one process or in whole processes.
+Prints; asserts nothing.
 
     python benchmarks/side_by_side.py --base DIR [--rounds N] [--only NAME ...] [--case NAME=K=V,K=V]
+                                      [--processes]
+
+``--processes`` runs every case of every round as a fresh process of each tree (its own warm
+numba cache), as a user runs ``squeaklab simulate``: it prints the process's wall time and the
+integration's (``wall_time_s``). Without it, both trees share one process (below).
 
 ``DIR`` is another checkout (``git worktree add /tmp/base <commit>``); the tree this script sits
 in is the other. The base tree's package is copied to a temporary folder as ``squeaklab_base``
@@ -16,10 +22,14 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import json
+import os
 import shutil
 import statistics
+import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parents[1]
@@ -44,6 +54,45 @@ def load_trees(base: Path, scratch: Path, this: Path = HERE) -> dict:
     return {"base": importlib.import_module("squeaklab_base"), "this": importlib.import_module("squeaklab")}
 
 
+PROCESS_RUN = ("import json, sys; sys.path.insert(0, sys.argv[1]); import squeaklab; "
+               "run = squeaklab.simulate(overrides=json.loads(sys.argv[2])); "
+               "print(json.dumps([run.metadata['wall_time_s'], run.metadata['accepted_steps']]))")
+
+
+def process_run(tree: Path, overrides: list[str], cache: Path) -> tuple[float, float, int]:
+    """(process wall s, integration wall s, accepted steps) of one fresh process of ``tree``."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(cache))
+    start = time.perf_counter()
+    done = subprocess.run([sys.executable, "-c", PROCESS_RUN, str(tree), json.dumps(overrides)], env=env,
+                          capture_output=True, text=True, check=True)
+    whole = time.perf_counter() - start
+    integration, steps = json.loads(done.stdout.strip().splitlines()[-1])
+    return whole, integration, steps
+
+
+def compare_processes(trees: dict[str, Path], cases: dict, rounds: int) -> None:
+    """The cases in fresh processes of each tree, in alternation; the fastest of the rounds."""
+    with tempfile.TemporaryDirectory() as scratch:
+        caches = {name: Path(scratch) / name for name in trees}
+        for name, tree in trees.items():                  # compile every variant into its tree's cache
+            for overrides in cases.values():
+                process_run(tree, overrides, caches[name])
+        found = {(case, name): [] for case in cases for name in trees}
+        for round_index in range(rounds):
+            for case, overrides in cases.items():
+                order = list(trees) if round_index % 2 == 0 else list(reversed(trees))
+                for name in order:
+                    found[(case, name)].append(process_run(trees[name], overrides, caches[name]))
+    print(f"{'case':22s} {'process base':>12s} {'this':>8s} {'ratio':>6s}   {'integration base':>16s} {'this':>8s} "
+          f"{'ratio':>6s}  steps   (fastest of {rounds} rounds of whole processes in alternation)")
+    for case in cases:
+        base, this = found[(case, "base")], found[(case, "this")]
+        pb, pt = min(r[0] for r in base), min(r[0] for r in this)
+        ib, it = min(r[1] for r in base), min(r[1] for r in this)
+        same = "same" if base[0][2] == this[0][2] else f"{base[0][2]:,} against {this[0][2]:,}"
+        print(f"{case:22s} {pb:11.3f}s {pt:7.3f}s {pt / pb:6.3f}   {ib:15.3f}s {it:7.3f}s {it / ib:6.3f}  {same}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--base", required=True, help="the other source tree")
@@ -51,6 +100,7 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=15)
     parser.add_argument("--only", nargs="*", default=None, help="case names to run")
     parser.add_argument("--case", action="append", default=[], help="NAME=KEY=VALUE,KEY=VALUE")
+    parser.add_argument("--processes", action="store_true", help="whole processes, as a user runs them")
     args = parser.parse_args()
     cases = dict(CASES)
     for text in args.case:
@@ -58,6 +108,9 @@ def main() -> None:
         cases[label] = [o for o in overrides.split(",") if o]
     if args.only:
         cases = {k: v for k, v in cases.items() if k in args.only}
+    if args.processes:
+        compare_processes({"base": Path(args.base).resolve(), "this": Path(args.this).resolve()}, cases, args.rounds)
+        return
     with tempfile.TemporaryDirectory() as scratch:
         trees = load_trees(Path(args.base).resolve(), Path(scratch), Path(args.this).resolve())
         for package in trees.values():                    # compile (or load) every variant first

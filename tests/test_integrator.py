@@ -113,7 +113,12 @@ def test_step_budget_failure_keeps_what_was_computed():
 def test_metadata_records_what_the_run_used(default_run):
     md = default_run.metadata
     assert md["config"]["contact"]["model"] == "hunt-crossley"
-    assert md["accepted_steps"] > 1000 and md["rejected_steps"] >= 0 and md["wall_time_s"] > 0
+    # the loop counts the accepted steps, each method its own: they must add up
+    assert md["accepted_steps"] > 1000
+    assert md["explicit_steps"] + md["implicit_steps"] == md["accepted_steps"]
+    # the start from the centre overshoots into the first impact: at least one step is retried
+    assert 0 < md["rejected_steps"] < md["accepted_steps"]
+    assert md["lu_factorizations"] >= md["implicit_steps"]
     assert md["squeaklab_version"] == squeaklab.__version__
     # the first impact after the center start is 0.5-1 m/s (docs/model.md, "Numerics")
     record = md["impact_velocity_m_s"]

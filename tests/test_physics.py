@@ -56,7 +56,10 @@ def test_sliding_head_settles_at_the_friction_angle(method):
     later = run.time_s >= 0.01
     lean = angle_deg(run.contact_normal[later], net)
     assert lean.mean() == pytest.approx(math.degrees(math.atan(0.15)), abs=0.05)
-    assert math.degrees(math.atan(0.15)) == pytest.approx(8.53, abs=0.005)
+    # sliding all the while: the friction force is mu F_n, and the normal carries the rest
+    friction = np.linalg.norm(run.friction_force_N[later], axis=1)
+    assert np.all(np.linalg.norm(run.sliding_velocity_m_s[later], axis=1) > 10 * 1e-4)   # 10 v0: past the rise
+    np.testing.assert_allclose(friction / run.normal_force_N[later], 0.15, rtol=1e-9)
 
 
 @METHODS

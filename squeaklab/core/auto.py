@@ -34,7 +34,7 @@ import numpy as np
 
 from . import layout as L
 from . import common, rkf45, rosenbrock
-from .jit import implements
+from .jit import implements, inline_kernel, kernel
 from .model import velocity_rate
 from .rkf45 import RKF45
 from .rosenbrock import Rosenbrock, capped_step
@@ -46,7 +46,8 @@ MEMORY_MODE = 0                    # EXPLICIT or IMPLICIT
 MEMORY_STREAK = 1                  # accepted steps in a row that favour the other step
 MEMORY_FIRST_CAP_S = 2             # a cap for the next explicit step (0: none)
 MEMORY_STICK = 3                   # running fraction of the recent time the contact stuck
-N_MEMORY = 4
+MEMORY_EXPONENT = 4                # the error exponent of the step in use
+N_MEMORY = 5
 EXPLICIT = 0.0
 IMPLICIT = 1.0
 
@@ -81,77 +82,94 @@ def workspace(method, n):
     return work, f0
 
 
+@inline_kernel
+def implicit(work):
+    """Whether the step in use is the implicit one."""
+    return work.memory[MEMORY_MODE] == IMPLICIT
+
+
+@inline_kernel
+def enter(method, work, mode, first_cap_s):
+    """Take the step ``mode`` from now on: the one place the mode and what follows from it are set
+    (its error exponent; a cap on the first explicit step)."""
+    memory = work.memory
+    memory[MEMORY_MODE] = mode
+    memory[MEMORY_FIRST_CAP_S] = first_cap_s
+    if mode == IMPLICIT:
+        memory[MEMORY_EXPONENT] = rosenbrock.error_exponent(method.implicit, work.implicit)
+    else:
+        memory[MEMORY_EXPONENT] = rkf45.error_exponent(method.explicit, work.explicit)
+
+
 @implements(common.restart, inline=True)
 def restart(method, work):
     rkf45.restart(method.explicit, work.explicit)
     rosenbrock.restart(method.implicit, work.implicit)
-    memory = work.memory
-    memory[MEMORY_MODE] = IMPLICIT if method.pinned == L.METHOD_ROSENBROCK else EXPLICIT
-    memory[MEMORY_STREAK] = memory[MEMORY_FIRST_CAP_S] = memory[MEMORY_STICK] = 0.0
+    enter(method, work, IMPLICIT if method.pinned == L.METHOD_ROSENBROCK else EXPLICIT, 0.0)
+    work.memory[MEMORY_STREAK] = work.memory[MEMORY_STICK] = 0.0
 
 
 @implements(common.step_cap, inline=True)
-def step_cap(method, work, step, t, impact_velocity, problem, counters):
-    memory = work.memory
-    if memory[MEMORY_MODE] == IMPLICIT:
-        return rosenbrock.step_cap(method.implicit, work.implicit, step, t, impact_velocity, problem, counters)
-    cap = rkf45.step_cap(method.explicit, work.explicit, step, t, impact_velocity, problem, counters)
-    if memory[MEMORY_FIRST_CAP_S] > 0.0:
-        cap = min(cap, memory[MEMORY_FIRST_CAP_S])
-    return cap
+def step_cap(method, work, step, t, carried, problem, counters):
+    if implicit(work):
+        return rosenbrock.step_cap(method.implicit, work.implicit, step, t, carried, problem, counters)
+    cap = rkf45.step_cap(method.explicit, work.explicit, step, t, carried, problem, counters)
+    first_cap = work.memory[MEMORY_FIRST_CAP_S]
+    return min(cap, first_cap) if first_cap > 0.0 else cap
 
 
 @implements(common.trial_step, inline=True)
-def trial_step(method, work, step, t, h, impact_velocity, problem, track_penetration, counters):
-    if work.memory[MEMORY_MODE] == IMPLICIT:
-        return rosenbrock.trial_step(method.implicit, work.implicit, step, t, h, impact_velocity, problem,
+def trial_step(method, work, step, t, h, carried, problem, track_penetration, counters):
+    if implicit(work):
+        return rosenbrock.trial_step(method.implicit, work.implicit, step, t, h, carried, problem,
                                      track_penetration, counters)
-    return rkf45.trial_step(method.explicit, work.explicit, step, t, h, impact_velocity, problem, track_penetration,
+    return rkf45.trial_step(method.explicit, work.explicit, step, t, h, carried, problem, track_penetration,
                             counters)
 
 
 @implements(common.error_exponent, inline=True)
 def error_exponent(method, work):
-    if work.memory[MEMORY_MODE] == IMPLICIT:
-        return rosenbrock.error_exponent(method.implicit, work.implicit)
-    return rkf45.error_exponent(method.explicit, work.explicit)
+    return work.memory[MEMORY_EXPONENT]
 
 
 @implements(common.step_accepted, inline=True)
-def step_accepted(method, work, step, h, impact_velocity, problem, counters):
-    memory = work.memory
-    implicit = memory[MEMORY_MODE] == IMPLICIT
-    if implicit:
-        rosenbrock.step_accepted(method.implicit, work.implicit, step, h, impact_velocity, problem, counters)
+def step_accepted(method, work, step, h, carried, problem, counters):
+    if implicit(work):
+        rosenbrock.step_accepted(method.implicit, work.implicit, step, h, carried, problem, counters)
     else:
-        rkf45.step_accepted(method.explicit, work.explicit, step, h, impact_velocity, problem, counters)
-    if method.pinned != L.METHOD_AUTO:
-        return
-    ev, model = step.ev, problem.model
+        rkf45.step_accepted(method.explicit, work.explicit, step, h, carried, problem, counters)
+    if method.pinned == L.METHOD_AUTO and choose(method, work.memory, step.ev, h, carried, problem.model,
+                                                 problem.body, problem.settings, counters):
+        enter(method, work, EXPLICIT if implicit(work) else IMPLICIT, work.memory[MEMORY_FIRST_CAP_S])
+
+
+@kernel
+def choose(method, memory, ev, h, carried, model, body, settings, counters):
+    """Whether to switch to the other step after an accepted step of ``h`` with the record ``ev``
+    (the rules of the module docstring); counts a switch, and leaves in MEMORY_FIRST_CAP_S the
+    cap for the step after it."""
+    implicit_now = memory[MEMORY_MODE] == IMPLICIT
     vx, vy, vz = ev[L.EV_SLIDING_VELOCITY], ev[L.EV_SLIDING_VELOCITY + 1], ev[L.EV_SLIDING_VELOCITY + 2]
     stuck = ev[L.EV_NORMAL_FORCE] > 0.0 and vx * vx + vy * vy + vz * vz < model[L.V0_M_S] ** 2
     weight = min(1.0, h / method.stick_window_s)
     memory[MEMORY_STICK] += weight * ((1.0 if stuck else 0.0) - memory[MEMORY_STICK])
-    if not implicit:
+    if not implicit_now:
         memory[MEMORY_FIRST_CAP_S] = 0.0
         if memory[MEMORY_STICK] < method.stick_fraction:     # sticking is rare here: stay explicit
             memory[MEMORY_STREAK] = 0.0
-            return
-    settings = problem.settings
-    rate = velocity_rate(ev, impact_velocity, model, problem.stem)
+            return False
+    rate = velocity_rate(ev, carried, model, body)
     explicit_h = RKF45_STABILITY_LIMIT / rate if rate > 0.0 else np.inf
     implicit_h = capped_step(settings[L.SET_MAX_STEP_S], settings[L.SET_SAMPLE_INTERVAL_S], rate)
-    if implicit:
+    if implicit_now:
         other_is_better = method.cost_ratio * explicit_h > method.release_margin * implicit_h
     else:
         other_is_better = (h * rate > 0.5 * RKF45_STABILITY_LIMIT
                            and method.margin * method.cost_ratio * explicit_h < implicit_h)
     memory[MEMORY_STREAK] = memory[MEMORY_STREAK] + 1.0 if other_is_better else 0.0
-    if memory[MEMORY_STREAK] >= (method.release_steps if implicit else method.hold_steps):
-        memory[MEMORY_STREAK] = 0.0
-        counters[L.COUNT_SWITCHES] += 1
-        if implicit:
-            memory[MEMORY_MODE] = EXPLICIT
-            memory[MEMORY_FIRST_CAP_S] = explicit_h
-        else:
-            memory[MEMORY_MODE] = IMPLICIT
+    if memory[MEMORY_STREAK] < (method.release_steps if implicit_now else method.hold_steps):
+        return False
+    memory[MEMORY_STREAK] = 0.0
+    counters[L.COUNT_SWITCHES] += 1
+    memory[MEMORY_FIRST_CAP_S] = explicit_h if implicit_now else 0.0
+    return True

@@ -1,14 +1,17 @@
 """What every integration method shares: the protocol a method follows, step control, the
-error norm, dense output, contact onset and sampling (the role of scipy's ``_ivp/common.py``).
+error norm, the stage combination and dense output (the role of scipy's ``_ivp/common.py``).
+Nothing here knows the model: a method reaches it through ``model.rhs`` and the contact's
+events through ``contact``.
 
 A method is a module with a ``NamedTuple`` class (``rkf45.RKF45``, ``rosenbrock.Rosenbrock``,
 ``auto.Auto``; an instance's fields are the method's parameters) and the operations below,
 each under the prototype's name with the prototype's parameters (``jit.implements`` checks).
 The loop (``integrator.advance``) calls ``auto``'s, which call the other two's. The arguments:
 ``work`` is what the method's ``workspace`` made; ``step`` the loop's arrays
-(``problem.StepArrays``: y, f0, y_new, f_new, err, y_stage, ev); ``problem`` what the run is
-made of (``problem.Problem``); ``counters`` the loop's counts (layout.COUNT_*). The rules every
-method follows:
+(``problem.StepArrays``: y, f0, y_new, f_new, err, y_stage, ev); ``carried`` what the contact
+carries from one step to the next (``contact.begin``), handed to the model untouched;
+``problem`` what the run is made of (``problem.Problem``); ``counters`` the loop's counts
+(layout.COUNT_*). The rules every method follows:
 
 - ``workspace(method, n)`` allocates what its steps use, for a state of ``n`` entries, and
   returns ``(work, f0)``: ``f0`` is the array in which the loop keeps f(t, y) at the current
@@ -17,28 +20,23 @@ method follows:
 - ``restart(method, work)`` puts the method's own state (what it remembers between steps) back
   to where a new workspace has it. The loop calls it at the start of each call, so a run's
   result is the same whether the workspace is new or reused from the run's previous window.
-- ``step_cap(method, work, step, t, impact_velocity, problem, counters)`` is the longest step
+- ``step_cap(method, work, step, t, carried, problem, counters)`` is the longest step
   the method may take from (t, y); it may prepare the step there (a Jacobian) and count that
   work in ``counters``; ``step.ev`` and ``step.f_new`` are free for it to use.
-- ``trial_step(method, work, step, t, h, impact_velocity, problem, track_penetration,
+- ``trial_step(method, work, step, t, h, carried, problem, track_penetration,
   counters)`` attempts one step: the solution into ``step.y_new``, the local error estimate
-  into ``step.err``. It returns the deepest penetration over its stages when
-  ``track_penetration`` (so that a contact felt only by a stage is not missed), else -inf,
+  into ``step.err``. It returns the deepest contact depth over its stages (``contact.depth``)
+  when ``track_penetration`` (so that a contact felt only by a stage is not missed), else -inf,
   or +inf when the step cannot be computed (the loop rejects it). It may be called again from
   the same point with a shorter step (a rejection, or the redo up to an onset).
 - ``error_exponent(method, work)`` is -1/(q+1) for an error estimate of order q.
-- ``step_accepted(method, work, step, h, impact_velocity, problem, counters)`` is told that
+- ``step_accepted(method, work, step, h, carried, problem, counters)`` is told that
   the loop moved to the new point after a step of ``h`` (``step.ev``: the record there); it
   counts the step in ``counters`` (``COUNT_EXPLICIT_STEPS`` or ``COUNT_IMPLICIT_STEPS``) and
   may change how the next step is taken.
 
 Dense output is the cubic Hermite interpolant on (y_n, f_n, y_{n+1}, f_{n+1}): third order,
 and free, because f_{n+1} is needed for the next step anyway.
-
-Contact onset (delta crossing 0 upwards, eq. 28) is checked after every accepted step. The
-crossing time is found by bisection on the interpolant, the step is redone up to it, and
-the normal velocity there becomes delta-dot^(-) of the new contact, floored at
-``IMPACT_VELOCITY_FLOOR_M_S`` so that a grazing start does not make the dissipation blow up.
 """
 from __future__ import annotations
 
@@ -46,14 +44,11 @@ import math
 
 from . import layout as L
 from .jit import inline_kernel, kernel, operation
-from .model import penetration, write_sample
 from .statemap import is_position
 
 SAFETY = 0.9
 MIN_FACTOR = 0.2
 MAX_FACTOR = 5.0
-# an onset found right at the start of a step still advances time by this fraction of it
-MIN_ONSET_FRACTION = 1e-6
 # a free-flight step may reach no deeper than this into the cup; deeper, it is retried
 ONSET_OVERSHOOT_M = 1e-9
 OVERSHOOT_NORM = 32.0        # the error norm charged to such a step: the controller then takes 0.45 h
@@ -72,12 +67,12 @@ def restart(method, work):
 
 
 @operation
-def step_cap(method, work, step, t, impact_velocity, problem, counters):
+def step_cap(method, work, step, t, carried, problem, counters):
     """The longest step the method may take from (t, step.y), s."""
 
 
 @operation
-def trial_step(method, work, step, t, h, impact_velocity, problem, track_penetration, counters):
+def trial_step(method, work, step, t, h, carried, problem, track_penetration, counters):
     """One attempted step of length ``h``; returns the deepest stage penetration (see above)."""
 
 
@@ -87,34 +82,35 @@ def error_exponent(method, work):
 
 
 @operation
-def step_accepted(method, work, step, h, impact_velocity, problem, counters):
+def step_accepted(method, work, step, h, carried, problem, counters):
     """The loop has moved to the new point after a step of ``h``."""
 
 
 # --- step control --------------------------------------------------------------------------------
 
 @inline_kernel
+def _scaled_square(i, y, y_new, err, settings, n):
+    """(err_i / (atol + rtol max(|y_i|, |y_new_i|)))^2, with the position or velocity atol by
+    the kind of entry i."""
+    atol = settings[L.SET_ATOL_POSITION] if is_position(i, n) else settings[L.SET_ATOL_VELOCITY]
+    q = err[i] / (atol + settings[L.SET_RTOL] * max(abs(y[i]), abs(y_new[i])))
+    return q * q
+
+
+@inline_kernel
 def error_norm(y, y_new, err, settings):
-    """RMS of the error scaled by atol + rtol |y| over every entry of y (layout.Y_*), with the
-    position or the velocity atol by the entry's kind: the head's six first, then a body's
-    positions and velocities (each half of the rest)."""
-    rtol = settings[L.SET_RTOL]
-    total = 0.0
-    for i in range(6):
-        atol = settings[L.SET_ATOL_POSITION] if i < 3 else settings[L.SET_ATOL_VELOCITY]
-        scale = atol + rtol * max(abs(y[i]), abs(y_new[i]))
-        q = err[i] / scale
-        total += q * q
-    norm = math.sqrt(total / 6.0)
+    """RMS of the error scaled by atol + rtol |y| over every entry of y: the head's first, then
+    a body's entries joining its mean square (the head's sum is rounded through its RMS)."""
     n = y.shape[0]
-    if n == 6:
+    total = 0.0
+    for i in range(L.N_Y_HEAD):
+        total += _scaled_square(i, y, y_new, err, settings, n)
+    norm = math.sqrt(total / L.N_Y_HEAD)
+    if n == L.N_Y_HEAD:
         return norm
-    total = 6.0 * norm * norm          # the head's mean square, joined by the body's entries
-    for i in range(6, n):
-        atol = settings[L.SET_ATOL_POSITION] if is_position(i, n) else settings[L.SET_ATOL_VELOCITY]
-        scale = atol + rtol * max(abs(y[i]), abs(y_new[i]))
-        q = err[i] / scale
-        total += q * q
+    total = L.N_Y_HEAD * norm * norm
+    for i in range(L.N_Y_HEAD, n):
+        total += _scaled_square(i, y, y_new, err, settings, n)
     return math.sqrt(total / n)
 
 
@@ -181,7 +177,30 @@ def grown_step_pi(h, norm, previous_norm, previous_rejected, exponent):
     return h * factor
 
 
-# --- dense output, onsets, samples ---------------------------------------------------------------
+# --- the stage combination every method's step is made of ---------------------------------------
+
+@inline_kernel
+def stage_sum(table, row, k, stages, i):
+    """sum_{j < stages} table[row, j] k[j, i]: entry i of a combination of a step's stages
+    (``table``: a tableau's rows of weights, indexed in place so the loop takes no view)."""
+    acc = 0.0
+    for j in range(stages):
+        acc += table[row, j] * k[j, i]
+    return acc
+
+
+@inline_kernel
+def combine_stages(y, k, weights, scale, y_new, err):
+    """y_new = y + scale sum_s b_s k_s and err = scale sum_s e_s k_s over every stage of ``k``
+    (``weights``: the rows b, then e; ``scale``: h where the stages are slopes, 1 where they are
+    increments)."""
+    stages = k.shape[0]
+    for i in range(y.shape[0]):
+        y_new[i] = y[i] + scale * stage_sum(weights, 0, k, stages, i)
+        err[i] = scale * stage_sum(weights, 1, k, stages, i)
+
+
+# --- dense output and samples ---------------------------------------------------------------
 
 @inline_kernel
 def hermite(theta, h, y0, f0, y1, f1, out):
@@ -196,58 +215,6 @@ def hermite(theta, h, y0, f0, y1, f1, out):
 
 
 @inline_kernel
-def onset_fraction(h, y, f0, y1, f1, clearance, y_interp):
-    """Fraction of the step at which delta crosses 0, by bisection on the interpolant."""
-    lo = 0.0
-    hi = 1.0
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        hermite(mid, h, y, f0, y1, f1, y_interp)
-        if penetration(y_interp, clearance) > 0.0:
-            hi = mid
-        else:
-            lo = mid
-    return max(hi, MIN_ONSET_FRACTION)
-
-
-@kernel
-def write_samples(t, t_new, h_step, step, impact_velocity, problem, counters, out):
-    """Every output sample in (t, t_new], from this step's interpolant between ``step.y`` and
-    ``step.y_new`` (``step.y_stage`` is scratch; the row view is only taken when a sample is due:
-    most steps write none)."""
-    n_out = out.shape[0]
-    settings = problem.settings
-    while counters[L.COUNT_NEXT_SAMPLE] < n_out:
-        idx = counters[L.COUNT_NEXT_SAMPLE]
-        t_k = settings[L.SET_FIRST_SAMPLE_S] + idx / settings[L.SET_SAMPLE_RATE_HZ]
-        if t_k > t_new:
-            break
-        hermite((t_k - t) / h_step, h_step, step.y, step.f0, step.y_new, step.f_new, step.y_stage)
-        write_sample(t_k, step.y_stage, impact_velocity, problem, out[idx])
-        counters[L.COUNT_NEXT_SAMPLE] = idx + 1
-
-
-@inline_kernel
 def next_sample_due(counters, settings, t_new):
     """Whether the next output sample falls at or before ``t_new``."""
     return settings[L.SET_FIRST_SAMPLE_S] + counters[L.COUNT_NEXT_SAMPLE] / settings[L.SET_SAMPLE_RATE_HZ] <= t_new
-
-
-@inline_kernel
-def start_contact(t, y, model, counters, onsets):
-    """delta-dot(-) of the contact that starts at (t, y), logged; and the step to start
-    it with: a tenth of (Hertz peak penetration at this speed) / speed, about 1/30 of the
-    impact, so the first steps resolve it."""
-    r = math.sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2])
-    rate = (y[0] * y[3] + y[1] * y[4] + y[2] * y[5]) / r
-    floor = model[L.IMPACT_VELOCITY_FLOOR_M_S]
-    impact_velocity = rate if rate > floor else floor
-    count = counters[L.COUNT_CONTACT_ONSETS]
-    if count < onsets.shape[0]:
-        onsets[count, L.ONSET_TIME_S] = t
-        onsets[count, L.ONSET_APPROACH_M_S] = rate
-        onsets[count, L.ONSET_IMPACT_VELOCITY_M_S] = impact_velocity
-    counters[L.COUNT_CONTACT_ONSETS] = count + 1
-    peak = (1.25 * model[L.MASS_KG] * impact_velocity * impact_velocity
-            / model[L.STIFFNESS_N_M15]) ** 0.4
-    return impact_velocity, 0.1 * peak / impact_velocity

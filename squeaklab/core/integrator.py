@@ -11,12 +11,12 @@ import math
 import numpy as np
 
 from . import layout as L
-from . import auto
+from . import auto, contact
 from .auto import error_exponent, restart, step_accepted, step_cap, trial_step, workspace
-from .common import (PI_FIRST_NORM, grown_step, grown_step_pi, next_sample_due, onset_fraction, shrunk_step,
-                     start_contact, step_error, step_length, write_samples)
+from .common import (PI_FIRST_NORM, grown_step, grown_step_pi, hermite, next_sample_due, shrunk_step, step_error,
+                     step_length)
 from .jit import allocating_kernel, kernel
-from .model import evaluate, penetration, state_derivative, state_size, write_sample
+from .model import rhs, state_size, write_sample
 from .problem import StepArrays
 
 # solver.method: each a value of the one Auto type (layout.METHOD_CODES)
@@ -24,10 +24,10 @@ METHODS = {name: auto.Auto(pinned=code) for name, code in L.METHOD_CODES.items()
 
 
 @allocating_kernel
-def loop_arrays(method, stem):
+def loop_arrays(method, body):
     """The method's workspace and the loop's arrays (``StepArrays``) for the state of the body
-    ``stem``: a run allocates them once and passes them to every call of ``advance``."""
-    n = state_size(stem)
+    ``body``: a run allocates them once and passes them to every call of ``advance``."""
+    n = state_size(body)
     work, f0 = workspace(method, n)
     return work, StepArrays(np.empty(n), f0, np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(L.N_EV))
 
@@ -54,8 +54,8 @@ def advance(state, counters, onsets, t_stop, t_end, problem, out, method, work, 
     y, f0, y_new, f_new, ev = step.y, step.f0, step.y_new, step.f_new, step.ev
     settings = problem.settings
     n = y.shape[0]
-    t, h, impact_velocity = resume(state, counters, step, problem, out)
-    clearance, min_step = problem.model[L.CLEARANCE_M], settings[L.SET_MIN_STEP_S]
+    t, h, carried = resume(state, counters, step, problem, out)
+    model, min_step = problem.model, settings[L.SET_MIN_STEP_S]
     previous_rejected = False
     pi_control = settings[L.SET_STEP_CONTROL] == L.STEP_CONTROL_PI
     previous_norm = PI_FIRST_NORM
@@ -64,10 +64,10 @@ def advance(state, counters, onsets, t_stop, t_end, problem, out, method, work, 
         if counters[L.COUNT_ACCEPTED] >= counters[L.COUNT_MAX_STEPS]:
             status = L.STATUS_STEP_BUDGET
             break
-        cap = step_cap(method, work, step, t, impact_velocity, problem, counters)
+        cap = step_cap(method, work, step, t, carried, problem, counters)
         h, last = step_length(t, h, t_end, cap)
-        free_flight = penetration(y, clearance) <= 0.0
-        deepest = trial_step(method, work, step, t, h, impact_velocity, problem, free_flight, counters)
+        free_flight = contact.depth(y, model) <= 0.0
+        deepest = trial_step(method, work, step, t, h, carried, problem, free_flight, counters)
         norm = step_error(y, y_new, step.err, settings, deepest, free_flight)
         if not (norm <= 1.0):
             counters[L.COUNT_REJECTED] += 1
@@ -78,23 +78,22 @@ def advance(state, counters, onsets, t_stop, t_end, problem, out, method, work, 
                 break
             continue
         t_new = t_end if last else t + h
-        evaluate(t_new, y_new, impact_velocity, problem, ev)
-        state_derivative(y_new, ev, problem.stem, f_new)
+        rhs(t_new, y_new, carried, problem, ev, f_new)
         h_step = t_new - t
-        if free_flight and penetration(y_new, clearance) > 0.0:
-            h_step = redo_to_onset(method, work, step, t, h_step, impact_velocity, problem, free_flight, counters)
+        if free_flight and contact.depth(y_new, model) > 0.0:
+            h_step = redo_to_onset(method, work, step, t, h_step, carried, problem, free_flight, counters)
             t_new = t + h_step
             last = False
-        onset = free_flight and penetration(y_new, clearance) > 0.0
+        onset = free_flight and contact.depth(y_new, model) > 0.0
         if next_sample_due(counters, settings, t_new):
             # most steps are far shorter than the sample interval: test before the call
-            write_samples(t, t_new, h_step, step, impact_velocity, problem, counters, out)
+            write_samples(t, t_new, h_step, step, carried, problem, counters, out)
         counters[L.COUNT_ACCEPTED] += 1
         t = t_end if last else t_new
         for i in range(n):
             y[i] = y_new[i]
             f0[i] = f_new[i]
-        step_accepted(method, work, step, h_step, impact_velocity, problem, counters)
+        step_accepted(method, work, step, h_step, carried, problem, counters)
         if not last:  # a step shortened to land on t_end says nothing about the next one
             if pi_control:
                 h = grown_step_pi(h, norm, previous_norm, previous_rejected, error_exponent(method, work))
@@ -102,32 +101,32 @@ def advance(state, counters, onsets, t_stop, t_end, problem, out, method, work, 
                 h = grown_step(h, norm, previous_rejected, error_exponent(method, work))
         previous_norm = norm
         if onset:
-            impact_velocity, h = begin_contact(t, h, step, problem, counters, onsets)
+            carried, h = begin_contact(t, h, step, problem, counters, onsets)
         previous_rejected = False
-    suspend(state, counters, t, h, impact_velocity, y, status, t_end)
+    suspend(state, counters, t, h, carried, y, status, t_end)
 
 
 @kernel
 def resume(state, counters, step, problem, out):
-    """(t, h, delta-dot(-)) and y from ``state``; sample 0 written on the first call; f0 = f(t, y)."""
+    """(t, h, what the contact carries) and y from ``state``; sample 0 written on the first call;
+    f0 = f(t, y)."""
     y = step.y
-    t, h, impact_velocity = state[L.STATE_T], state[L.STATE_H], state[L.STATE_IMPACT_VELOCITY]
+    t, h, carried = state[L.STATE_T], state[L.STATE_H], state[L.STATE_IMPACT_VELOCITY]
     for i in range(y.shape[0]):
         y[i] = state[L.STATE_Y + i]
     if counters[L.COUNT_NEXT_SAMPLE] == 0 and out.shape[0] > 0:   # the initial state is sample 0
-        write_sample(t, y, impact_velocity, problem, out[0])
+        write_sample(t, y, carried, problem, out[0])
         counters[L.COUNT_NEXT_SAMPLE] = 1
-    evaluate(t, y, impact_velocity, problem, step.ev)
-    state_derivative(y, step.ev, problem.stem, step.f0)
-    return t, h, impact_velocity
+    rhs(t, y, carried, problem, step.ev, step.f0)
+    return t, h, carried
 
 
 @kernel
-def suspend(state, counters, t, h, impact_velocity, y, status, t_end):
+def suspend(state, counters, t, h, carried, y, status, t_end):
     """Keep where the loop stopped in ``state`` for the next call, and why in ``counters``."""
     if status == L.STATUS_RUNNING and t >= t_end:
         status = L.STATUS_DONE
-    state[L.STATE_T], state[L.STATE_H], state[L.STATE_IMPACT_VELOCITY] = t, h, impact_velocity
+    state[L.STATE_T], state[L.STATE_H], state[L.STATE_IMPACT_VELOCITY] = t, h, carried
     for i in range(y.shape[0]):
         state[L.STATE_Y + i] = y[i]
     counters[L.COUNT_STATUS] = status
@@ -135,30 +134,44 @@ def suspend(state, counters, t, h, impact_velocity, y, status, t_end):
 
 @kernel
 def begin_contact(t, h, step, problem, counters, onsets):
-    """A contact starts at (t, step.y): its delta-dot(-) (logged), f0 under it, and the next step
-    no longer than the one that resolves the impact (``common.start_contact``)."""
-    impact_velocity, h_contact = start_contact(t, step.y, problem.model, counters, onsets)
-    evaluate(t, step.y, impact_velocity, problem, step.ev)
-    state_derivative(step.y, step.ev, problem.stem, step.f0)
-    return impact_velocity, min(h, h_contact)
+    """A contact starts at (t, step.y): what it carries (``contact.begin``; logged), f0 under it,
+    and the next step no longer than the one that resolves the impact."""
+    carried, h_contact = contact.begin(t, step.y, problem.model, counters, onsets)
+    rhs(t, step.y, carried, problem, step.ev, step.f0)
+    return carried, min(h, h_contact)
 
 
 @kernel
-def redo_to_onset(method, work, step, t, h_step, impact_velocity, problem, track_penetration, counters):
+def redo_to_onset(method, work, step, t, h_step, carried, problem, track_penetration, counters):
     """The contact force switched on inside the step from (t, y), so its interpolant is poor
     past the onset. Locate the onset on it, then redo the step up to there: that part is free
-    flight, so the state at the onset (and delta-dot(-)) comes out right. Returns the shorter
-    step, with ``step.y_new`` and ``step.f_new`` at its end."""
-    h_step *= onset_fraction(h_step, step.y, step.f0, step.y_new, step.f_new, problem.model[L.CLEARANCE_M],
-                             step.y_stage)
-    trial_step(method, work, step, t, h_step, impact_velocity, problem, track_penetration, counters)
-    evaluate(t + h_step, step.y_new, impact_velocity, problem, step.ev)
-    state_derivative(step.y_new, step.ev, problem.stem, step.f_new)
+    flight, so the state at the onset (and what the contact carries) comes out right. Returns the
+    shorter step, with ``step.y_new`` and ``step.f_new`` at its end."""
+    h_step *= contact.onset_fraction(h_step, step.y, step.f0, step.y_new, step.f_new, problem.model, step.y_stage)
+    trial_step(method, work, step, t, h_step, carried, problem, track_penetration, counters)
+    rhs(t + h_step, step.y_new, carried, problem, step.ev, step.f_new)
     return h_step
 
 
+@kernel
+def write_samples(t, t_new, h_step, step, carried, problem, counters, out):
+    """Every output sample in (t, t_new], from this step's interpolant between ``step.y`` and
+    ``step.y_new`` (``step.y_stage`` is scratch; the row view is only taken when a sample is due:
+    most steps write none)."""
+    n_out = out.shape[0]
+    settings = problem.settings
+    while counters[L.COUNT_NEXT_SAMPLE] < n_out:
+        idx = counters[L.COUNT_NEXT_SAMPLE]
+        t_k = settings[L.SET_FIRST_SAMPLE_S] + idx / settings[L.SET_SAMPLE_RATE_HZ]
+        if t_k > t_new:
+            break
+        hermite((t_k - t) / h_step, h_step, step.y, step.f0, step.y_new, step.f_new, step.y_stage)
+        write_sample(t_k, step.y_stage, carried, problem, out[idx])
+        counters[L.COUNT_NEXT_SAMPLE] = idx + 1
+
+
 @allocating_kernel
-def single_step(method, t, y, h, impact_velocity, problem, y_new, err, track_penetration):
+def single_step(method, t, y, h, carried, problem, y_new, err, track_penetration):
     """One trial step of ``method`` from (t, y), prepared and taken as ``advance`` takes it:
     the solution into ``y_new``, the error estimate into ``err``; returns what ``trial_step``
     returns. For tests of a method's order on problems with a known solution."""
@@ -166,10 +179,9 @@ def single_step(method, t, y, h, impact_velocity, problem, y_new, err, track_pen
     work, f0 = workspace(method, n)
     step = StepArrays(y.copy(), f0, np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(L.N_EV))
     counters = np.zeros(L.N_COUNTERS, dtype=np.int64)
-    evaluate(t, step.y, impact_velocity, problem, step.ev)
-    state_derivative(step.y, step.ev, problem.stem, step.f0)
-    step_cap(method, work, step, t, impact_velocity, problem, counters)
-    deepest = trial_step(method, work, step, t, h, impact_velocity, problem, track_penetration, counters)
+    rhs(t, step.y, carried, problem, step.ev, step.f0)
+    step_cap(method, work, step, t, carried, problem, counters)
+    deepest = trial_step(method, work, step, t, h, carried, problem, track_penetration, counters)
     for i in range(n):
         y_new[i] = step.y_new[i]
         err[i] = step.err[i]

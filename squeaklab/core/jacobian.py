@@ -44,9 +44,9 @@ def sliding_head(contact_load, omega, level, model, y):
     used, nx, ny, nz, fn = sliding_normal(fx, fy, fz, omega, level, model)
     penetration = (fn / model[L.STIFFNESS_N_M15]) ** (2.0 / 3.0)
     r = model[L.CLEARANCE_M] + penetration
-    y[0] = r * nx
-    y[1] = r * ny
-    y[2] = r * nz
+    y[L.Y_HEAD_POSITION] = r * nx
+    y[L.Y_HEAD_POSITION + 1] = r * ny
+    y[L.Y_HEAD_POSITION + 2] = r * nz
     return used
 
 
@@ -95,15 +95,15 @@ def sliding_normal(fx, fy, fz, omega, level, model):
 
 
 @kernel
-def state_jacobian(y, load, omega, level, impact_velocity, model, stem, jac):
+def state_jacobian(y, load, omega, level, carried, model, body, jac):
     """d(y_dot)/dy (n x n, into ``jac``) of the state equation at ``y`` with the load, the angular
     velocity and the lubricated law's friction level frozen (so the load itself does not depend
     on y)."""
-    body_jacobian(y, omega, level, impact_velocity, model, stem, jac)
+    body_jacobian(y, omega, level, carried, model, body, jac)
 
 
 @body_operation
-def body_jacobian(y, omega, level, impact_velocity, model, stem, jac):
+def body_jacobian(y, omega, level, carried, model, body, jac):
     """``state_jacobian`` for each body."""
 
 
@@ -114,73 +114,77 @@ def _head_jacobian(model, jac):
     for i in range(n):
         for j in range(n):
             jac[i, j] = 0.0
-    for i in range(3):
-        jac[i, 3 + i] = 1.0
+    p, v = L.Y_HEAD_POSITION, L.Y_HEAD_VELOCITY
+    for i in range(L.N_HEAD_COORDINATES):
+        jac[p + i, v + i] = 1.0
     c_support = model[L.SUPPORT_DAMPING_N_S_M]
-    for i in range(3):
-        jac[3 + i, 3 + i] = -c_support / model[L.MASS_KG]
+    for i in range(L.N_HEAD_COORDINATES):
+        jac[v + i, v + i] = -c_support / model[L.MASS_KG]
 
 
 @for_body(body_jacobian, "rigid")
-def _rigid_jacobian(y, omega, level, impact_velocity, model, stem, jac):
+def _rigid_jacobian(y, omega, level, carried, model, body, jac):
     """The head's 6x6: the support damping and the contact."""
     _head_jacobian(model, jac)
-    _add_contact_jacobian(y, omega, level, impact_velocity, model, jac, model[L.MASS_KG])
+    _add_contact_jacobian(y, omega, level, carried, model, jac, model[L.MASS_KG])
 
 
 @for_body(body_jacobian, "compliant")
-def _compliant_jacobian(y, omega, level, impact_velocity, model, stem, jac):
+def _compliant_jacobian(y, omega, level, carried, model, body, jac):
     """The head's 6x6 and the stem's spring-damper S = K_s (x_s - p) + C_s (v_s - v): -K_s/m_h,
     -C_s/m_h on the head's own blocks, +K_s/m_h, +C_s/m_h coupling it to the stem body, and the
     stem body's rows (K_s (p - x_s) + C_s (v - v_s)) / m_s."""
     _head_jacobian(model, jac)
     m = model[L.MASS_KG]
-    ms = stem[L.STEM_MASS_KG]
+    ms = body[L.STEM_MASS_KG]
+    p, v = L.Y_HEAD_POSITION, L.Y_HEAD_VELOCITY
     for i in range(3):
         jac[L.Y_STEM_POSITION + i, L.Y_STEM_VELOCITY + i] = 1.0
         for j in range(3):
-            k = stem[L.STEM_STIFFNESS_N_M + 3 * i + j]
-            c = stem[L.STEM_DAMPING_N_S_M + 3 * i + j]
-            jac[3 + i, j] -= k / m
-            jac[3 + i, 3 + j] -= c / m
-            jac[3 + i, L.Y_STEM_POSITION + j] = k / m
-            jac[3 + i, L.Y_STEM_VELOCITY + j] = c / m
-            jac[L.Y_STEM_VELOCITY + i, j] = k / ms
-            jac[L.Y_STEM_VELOCITY + i, 3 + j] = c / ms
+            k = body[L.STEM_STIFFNESS_N_M + 3 * i + j]
+            c = body[L.STEM_DAMPING_N_S_M + 3 * i + j]
+            jac[v + i, p + j] -= k / m
+            jac[v + i, v + j] -= c / m
+            jac[v + i, L.Y_STEM_POSITION + j] = k / m
+            jac[v + i, L.Y_STEM_VELOCITY + j] = c / m
+            jac[L.Y_STEM_VELOCITY + i, p + j] = k / ms
+            jac[L.Y_STEM_VELOCITY + i, v + j] = c / ms
             jac[L.Y_STEM_VELOCITY + i, L.Y_STEM_POSITION + j] = -k / ms
             jac[L.Y_STEM_VELOCITY + i, L.Y_STEM_VELOCITY + j] = -c / ms
-    _add_contact_jacobian(y, omega, level, impact_velocity, model, jac, m)
+    _add_contact_jacobian(y, omega, level, carried, model, jac, m)
 
 
 @for_body(body_jacobian, "structure")
-def _structure_jacobian(y, omega, level, impact_velocity, model, stem, jac):
+def _structure_jacobian(y, omega, level, carried, model, body, jac):
     """x'' = W y + H F_head(p, p') (+ load and gravity, constant here): the structure's W in the
     rows of x'', and H times the head force's derivatives."""
     n = y.shape[0]
-    m = structure.modes(stem)
+    m = structure.modes(body)
     for i in range(n):
         for j in range(n):
             jac[i, j] = 0.0
     # dF_head/d(p, p') (3 x 6): the support damping, then the contact, unscaled, in the head's rows
     c_support = model[L.SUPPORT_DAMPING_N_S_M]
-    for i in range(3):
-        jac[3 + i, 3 + i] = -c_support
-    _add_contact_jacobian(y, omega, level, impact_velocity, model, jac, 1.0)
-    d = (jac[3, 0], jac[3, 1], jac[3, 2], jac[3, 3], jac[3, 4], jac[3, 5],
-         jac[4, 0], jac[4, 1], jac[4, 2], jac[4, 3], jac[4, 4], jac[4, 5],
-         jac[5, 0], jac[5, 1], jac[5, 2], jac[5, 3], jac[5, 4], jac[5, 5])
-    for i in range(3):
-        for j in range(6):
-            jac[3 + i, j] = 0.0
-    for r in range(3 + m):
+    p, v = L.Y_HEAD_POSITION, L.Y_HEAD_VELOCITY
+    for i in range(L.N_HEAD_COORDINATES):
+        jac[v + i, v + i] = -c_support
+    _add_contact_jacobian(y, omega, level, carried, model, jac, 1.0)
+    # its rows (x, y, z) over the head's entries of y (p, then p'), kept before W replaces them
+    d = (jac[v, p], jac[v, p + 1], jac[v, p + 2], jac[v, v], jac[v, v + 1], jac[v, v + 2],
+         jac[v + 1, p], jac[v + 1, p + 1], jac[v + 1, p + 2], jac[v + 1, v], jac[v + 1, v + 1], jac[v + 1, v + 2],
+         jac[v + 2, p], jac[v + 2, p + 1], jac[v + 2, p + 2], jac[v + 2, v], jac[v + 2, v + 1], jac[v + 2, v + 2])
+    for i in range(L.N_HEAD_COORDINATES):
+        for j in range(L.N_Y_HEAD):
+            jac[v + i, j] = 0.0
+    for r in range(L.N_HEAD_COORDINATES + m):
         jac[position_entry(r, n), velocity_entry(r, n)] = 1.0
         row = velocity_entry(r, n)
         for c in range(n):
-            jac[row, c] += stem[r, c]
-        for c in range(6):
+            jac[row, c] += body[r, c]
+        for c in range(L.N_Y_HEAD):
             acc = 0.0
-            for i in range(3):
-                acc += stem[r, n + L.STRUCTURE_HEAD_FORCE_COLUMN + i] * d[6 * i + c]
+            for i in range(L.N_HEAD_COORDINATES):
+                acc += body[r, n + L.STRUCTURE_HEAD_FORCE_COLUMN + i] * d[L.N_Y_HEAD * i + c]
             jac[row, c] += acc
 
 
@@ -202,27 +206,28 @@ def _cross_matrix(w, k, m):
 
 
 @kernel
-def _add_contact_jacobian(y, omega, level, impact_velocity, model, jac, divisor):
+def _add_contact_jacobian(y, omega, level, carried, model, jac, divisor):
     """Add the contact's derivative (normal force and friction, divided by ``divisor``: the
     head's mass, or 1 for the force itself) to the head's acceleration rows of ``jac``. Scalar
     loops only: the integrator calls this every step, so it allocates nothing (3x3 blocks are
     computed entry by entry)."""
-    r = math.sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2])
+    p, vel = L.Y_HEAD_POSITION, L.Y_HEAD_VELOCITY
+    r = math.sqrt(y[p] * y[p] + y[p + 1] * y[p + 1] + y[p + 2] * y[p + 2])
     delta = r - model[L.CLEARANCE_M]
     if r == 0.0 or delta <= 0.0:
         return
-    n = (y[0] / r, y[1] / r, y[2] / r)
-    v = (y[3], y[4], y[5])
+    n = (y[p] / r, y[p + 1] / r, y[p + 2] / r)
+    v = (y[vel], y[vel + 1], y[vel + 2])
     w = (omega[0], omega[1], omega[2])
     s_n = v[0] * n[0] + v[1] * n[1] + v[2] * n[2]
     k = model[L.STIFFNESS_N_M15]
-    damped = 1.0 if model[L.CONTACT_LAW] == L.CONTACT_HERTZ else 1.0 + dissipation(s_n, impact_velocity, model)
+    damped = 1.0 if model[L.CONTACT_LAW] == L.CONTACT_HERTZ else 1.0 + dissipation(s_n, carried, model)
     fn = k * delta ** 1.5 * damped
     if fn <= 0.0:
         return
     rb = model[L.HEAD_RADIUS_M]
     dfn_ddelta = 1.5 * k * math.sqrt(delta) * damped
-    dfn_dsn = damping_coefficient(k * delta ** 1.5, impact_velocity, model)
+    dfn_dsn = damping_coefficient(k * delta ** 1.5, carried, model)
     # ds_n/dp = (dn/dp)^T v = P v / r, with dn/dp = P / r and P = I - n n^T
     dsn_dp = ((v[0] - s_n * n[0]) / r, (v[1] - s_n * n[1]) / r, (v[2] - s_n * n[2]) / r)
     dfn_dp = (dfn_ddelta * n[0] + dfn_dsn * dsn_dp[0], dfn_ddelta * n[1] + dfn_dsn * dsn_dp[1],
@@ -262,5 +267,5 @@ def _add_contact_jacobian(y, omega, level, impact_velocity, model, jac, divisor)
                 slide_v += dg * p_mj
             d_friction_dp = -(g_i * dfn_dp[j] + fn * slide_p)
             d_friction_dv = -(g_i * dfn_dsn * n[j] + fn * slide_v)
-            jac[3 + i, j] += (d_normal_dp + d_friction_dp) / divisor
-            jac[3 + i, 3 + j] += (d_normal_dv + d_friction_dv) / divisor
+            jac[vel + i, p + j] += (d_normal_dp + d_friction_dp) / divisor
+            jac[vel + i, vel + j] += (d_normal_dv + d_friction_dv) / divisor

@@ -64,7 +64,7 @@ BODY_KINDS = ("rigid", "compliant", "structure")
 
 
 def body_kind_of_type(body_type) -> str | None:
-    """The kind of body a numba type of the ``stem`` argument stands for."""
+    """The kind of body a numba type of the ``body`` argument stands for."""
     if isinstance(body_type, (types.NoneType, types.Omitted)):
         return "rigid"
     if isinstance(body_type, types.Array):
@@ -72,20 +72,20 @@ def body_kind_of_type(body_type) -> str | None:
     return None
 
 
-def body_kind_of_value(stem) -> str:
+def body_kind_of_value(body) -> str:
     """The same for a value (plain Python, ``NUMBA_DISABLE_JIT=1``)."""
-    if stem is None:
+    if body is None:
         return "rigid"
-    return "structure" if stem.ndim == 2 else "compliant"
+    return "structure" if body.ndim == 2 else "compliant"
 
 
 def body_operation(prototype):
     """An operation of the model whose code depends on the body behind the head, resolved from
-    the type of its ``stem`` argument when compiled (None: a rigid stem; the compliant stem's
+    the type of its ``body`` argument when compiled (None: a rigid stem; the compliant stem's
     1-D array; a structure's packed 2-D array, ``structure``), so each compiled kernel holds one
     body's code. The kinds register with ``for_body``; in plain Python the call goes by the
     value's kind."""
-    position = list(inspect.signature(prototype).parameters).index("stem")
+    position = list(inspect.signature(prototype).parameters).index("body")
     implementations = {}
 
     @functools.wraps(prototype)

@@ -42,7 +42,7 @@ FRICTION_LUBRICATED = 3      # Coulomb at the level the film sets over the gait 
 FRICTION_CODES = {"stribeck": FRICTION_STRIBECK, "coulomb": FRICTION_COULOMB,
                   "none": FRICTION_NONE, "lubricated": FRICTION_LUBRICATED}
 
-# --- compliant stem vector (``stem``; ``None`` stands for a rigid stem, a structure.Structure
+# --- compliant stem vector (the core's ``body``; ``None`` stands for a rigid stem, a 2-D array
 # for a structure) ------------------------------------------------------------------------------
 # A separate argument, not part of ``model``: numba compiles the integrator once per body
 # (its type), and the body's code is chosen by that type (jit.body_operation).
@@ -64,27 +64,31 @@ FORCING_FRICTION = 6         # with friction.law = "lubricated": the friction le
 # modal coordinates and their rates, q = m). The head always comes first, so everything that
 # only needs the head reads y[:6] whatever the model. The functions below are the one map of
 # this layout: the compiled core uses them (``core.statemap``), and so does the friendly layer.
+N_HEAD_COORDINATES = 3       # the head centre's x, y, z: y holds their positions, then their rates
 Y_HEAD_POSITION = 0
-Y_HEAD_VELOCITY = 3
+Y_HEAD_VELOCITY = N_HEAD_COORDINATES
+N_Y_HEAD = 2 * N_HEAD_COORDINATES   # the head's entries; a body's follow
 Y_STEM_POSITION = 6
 Y_STEM_VELOCITY = 9
-N_Y_RIGID = 6
+N_Y_RIGID = N_Y_HEAD
 N_Y_COMPLIANT = 12
 
 
 def position_entry(i, n):
     """Where the i-th of the n/2 positions (the head's three, then the body's) sits in y."""
-    return i if i < 3 else 3 + i
+    return i if i < N_HEAD_COORDINATES else N_HEAD_COORDINATES + i
 
 
 def velocity_entry(i, n):
     """Where the i-th velocity (the rate of ``position_entry(i, n)``) sits in y."""
-    return 3 + i if i < 3 else 3 + (n - 6) // 2 + i
+    if i < N_HEAD_COORDINATES:
+        return N_HEAD_COORDINATES + i
+    return N_HEAD_COORDINATES + (n - N_Y_HEAD) // 2 + i
 
 
 def is_position(i, n):
     """Whether entry i of an n-entry state y is a position."""
-    return i < 3 or 6 <= i < 6 + (n - 6) // 2
+    return i < N_HEAD_COORDINATES or N_Y_HEAD <= i < N_Y_HEAD + (n - N_Y_HEAD) // 2
 
 
 def state_entries(n):
@@ -92,7 +96,7 @@ def state_entries(n):
     matching order (lists of n/2 indices)."""
     return ([position_entry(i, n) for i in range(n // 2)], [velocity_entry(i, n) for i in range(n // 2)])
 
-# --- a structure (``stem`` a square 2-D array of 13 + 2 m rows and columns; core.structure) -------
+# --- a structure (``body`` a square 2-D array of 13 + 2 m rows and columns; core.structure) -------
 # columns: y's n = 6 + 2 m, then these (offsets after n):
 STRUCTURE_LOAD_COLUMN = 0          # 3: the gait load's
 STRUCTURE_HEAD_FORCE_COLUMN = 3    # 3: the force on the head's
@@ -111,9 +115,8 @@ STRUCTURE_FIXED_SIZE = 13          # the array is STRUCTURE_FIXED_SIZE + 2 m squ
 # --- integrator state vector (``state``) -------------------------------------------------
 STATE_T = 0
 STATE_H = 1                  # next trial step, s
-STATE_IMPACT_VELOCITY = 2    # delta-dot at the start of the current contact, m/s
-STATE_Y = 3                  # the model's y (N_Y_RIGID or N_Y_COMPLIANT entries)
-N_STATE = STATE_Y + N_Y_COMPLIANT
+STATE_IMPACT_VELOCITY = 2    # what the contact carries (contact.begin): delta-dot at its start, m/s
+STATE_Y = 3                  # the model's y, all n entries of it: the vector is STATE_Y + n long
 
 # --- integrator counters (``counters``, int64) --------------------------------------------
 COUNT_ACCEPTED = 0

@@ -13,6 +13,7 @@ from . import layout as L
 from . import structure
 from .jit import allocating_kernel, body_operation, for_body, inline_kernel, kernel
 from .forcing import eval_forcing_and_level, eval_forcing_rate
+from .statemap import position_entry, velocity_entry
 
 
 @inline_kernel
@@ -113,41 +114,41 @@ def normal_force(penetration_m, penetration_rate_m_s, impact_velocity_m_s, model
 
 
 # --- what depends on the body behind the head: a rigid stem (None), the compliant stem's array,
-# or a structure's packed 2-D array (jit.body_operation resolves each from the type of ``stem``) -------------
+# or a structure's packed 2-D array (jit.body_operation resolves each from the type of ``body``) -------------
 
 @body_operation
-def state_size(stem):
+def state_size(body):
     """Entries of the model's state y: 6 (the head), 12 (head and stem body) or 6 + 2 m (head and a
     structure's m modal coordinates); a constant of each compiled version but the structure's."""
 
 
 @for_body(state_size, "rigid")
-def _rigid_state_size(stem):
+def _rigid_state_size(body):
     return L.N_Y_RIGID
 
 
 @for_body(state_size, "compliant")
-def _compliant_state_size(stem):
+def _compliant_state_size(body):
     return L.N_Y_COMPLIANT
 
 
 @for_body(state_size, "structure")
-def _structure_state_size(stem):
-    return 6 + 2 * structure.modes(stem)
+def _structure_state_size(body):
+    return L.N_Y_HEAD + 2 * structure.modes(body)
 
 
 @body_operation
-def couple_body(y, model, stem, ev):
+def couple_body(y, model, body, ev):
     """Turn the rigid-stem record ``ev`` that ``evaluate`` wrote into the body's."""
 
 
 @for_body(couple_body, "rigid")
-def _rigid_coupling(y, model, stem, ev):
+def _rigid_coupling(y, model, body, ev):
     return None
 
 
 @for_body(couple_body, "compliant")
-def _compliant_coupling(y, model, stem, ev):
+def _compliant_coupling(y, model, body, ev):
     """The load acts on the stem body, and the head is driven by the stem's spring-damper
     S = K_s (x_s - p) + C_s (v_s - v) instead, so its acceleration changes by (S - F) / m_h.
 
@@ -155,18 +156,19 @@ def _compliant_coupling(y, model, stem, ev):
     unstretched: the spring carries the load when x_s - p = K_s^-1 (F - m_s g)."""
     k = L.STEM_STIFFNESS_N_M
     c = L.STEM_DAMPING_N_S_M
-    ex = y[L.Y_STEM_POSITION] - y[0]
-    ey = y[L.Y_STEM_POSITION + 1] - y[1]
-    ez = y[L.Y_STEM_POSITION + 2] - y[2]
-    ux = y[L.Y_STEM_VELOCITY] - y[3]
-    uy = y[L.Y_STEM_VELOCITY + 1] - y[4]
-    uz = y[L.Y_STEM_VELOCITY + 2] - y[5]
+    p, v = L.Y_HEAD_POSITION, L.Y_HEAD_VELOCITY
+    ex = y[L.Y_STEM_POSITION] - y[p]
+    ey = y[L.Y_STEM_POSITION + 1] - y[p + 1]
+    ez = y[L.Y_STEM_POSITION + 2] - y[p + 2]
+    ux = y[L.Y_STEM_VELOCITY] - y[v]
+    uy = y[L.Y_STEM_VELOCITY + 1] - y[v + 1]
+    uz = y[L.Y_STEM_VELOCITY + 2] - y[v + 2]
     inv_m = 1.0 / model[L.MASS_KG]
-    inv_ms = 1.0 / stem[L.STEM_MASS_KG]
+    inv_ms = 1.0 / body[L.STEM_MASS_KG]
     for i in range(3):
         row = 3 * i
-        spring = (stem[k + row] * ex + stem[k + row + 1] * ey + stem[k + row + 2] * ez
-                  + stem[c + row] * ux + stem[c + row + 1] * uy + stem[c + row + 2] * uz)
+        spring = (body[k + row] * ex + body[k + row + 1] * ey + body[k + row + 2] * ez
+                  + body[c + row] * ux + body[c + row + 1] * uy + body[c + row + 2] * uz)
         load = ev[L.EV_LOAD + i]
         ev[L.EV_ACCELERATION + i] += (spring - load) * inv_m
         ev[L.EV_STEM_ACCELERATION + i] = (load - spring) * inv_ms
@@ -174,55 +176,55 @@ def _compliant_coupling(y, model, stem, ev):
 
 
 @for_body(couple_body, "structure")
-def _structure_coupling(y, model, stem, ev):
+def _structure_coupling(y, model, body, ev):
     """The head is a node of the structure: the force on it (contact, friction, support damping;
     recorded as EV_HEAD_FORCE) is an input of the structure's equations, and the load acts where
     the structure says; the head's acceleration is the structure's p''."""
     damping = model[L.SUPPORT_DAMPING_N_S_M]
     fn = ev[L.EV_NORMAL_FORCE]
     for i in range(3):
-        ev[L.EV_HEAD_FORCE + i] = -fn * ev[L.EV_NORMAL + i] + ev[L.EV_FRICTION + i] - damping * y[3 + i]
+        ev[L.EV_HEAD_FORCE + i] = -fn * ev[L.EV_NORMAL + i] + ev[L.EV_FRICTION + i] - damping * y[L.Y_HEAD_VELOCITY + i]
     load = ev[L.EV_LOAD:L.EV_LOAD + 3]
     force = ev[L.EV_HEAD_FORCE:L.EV_HEAD_FORCE + 3]
     for i in range(3):
-        ev[L.EV_ACCELERATION + i] = structure.acceleration(i, y, load, force, stem)
+        ev[L.EV_ACCELERATION + i] = structure.acceleration(i, y, load, force, body)
 
 
 @body_operation
-def body_derivative(y, ev, stem, dydt):
+def body_derivative(y, ev, body, dydt):
     """The body's entries of dy/dt (after the head's six)."""
 
 
 @for_body(body_derivative, "rigid")
-def _rigid_derivative(y, ev, stem, dydt):
+def _rigid_derivative(y, ev, body, dydt):
     return None
 
 
 @for_body(body_derivative, "compliant")
-def _compliant_derivative(y, ev, stem, dydt):
+def _compliant_derivative(y, ev, body, dydt):
     for i in range(3):
         dydt[L.Y_STEM_POSITION + i] = y[L.Y_STEM_VELOCITY + i]
         dydt[L.Y_STEM_VELOCITY + i] = ev[L.EV_STEM_ACCELERATION + i]
 
 
 @for_body(body_derivative, "structure")
-def _structure_derivative(y, ev, stem, dydt):
-    m = structure.modes(stem)
+def _structure_derivative(y, ev, body, dydt):
+    n = y.shape[0]
     load = ev[L.EV_LOAD:L.EV_LOAD + 3]
     force = ev[L.EV_HEAD_FORCE:L.EV_HEAD_FORCE + 3]
-    for i in range(m):
-        dydt[6 + i] = y[6 + m + i]
-        dydt[6 + m + i] = structure.acceleration(3 + i, y, load, force, stem)
+    for r in range(L.N_HEAD_COORDINATES, n // 2):     # the modal coordinates: x'' rows after the head's
+        dydt[position_entry(r, n)] = y[velocity_entry(r, n)]
+        dydt[velocity_entry(r, n)] = structure.acceleration(r, y, load, force, body)
 
 
 @body_operation
-def body_outputs(y, ev, stem, row):
-    """The output row's stem entries: position and velocity (OUT_STEM_*) and acceleration
+def body_outputs(y, ev, body, row):
+    """The output row's body entries: position and velocity (OUT_STEM_*) and acceleration
     (EV_STEM_ACCELERATION of the row's record); zero with a rigid stem."""
 
 
 @for_body(body_outputs, "rigid")
-def _rigid_outputs(y, ev, stem, row):
+def _rigid_outputs(y, ev, body, row):
     for i in range(3):
         row[L.OUT_STEM_POSITION + i] = 0.0
         row[L.OUT_STEM_VELOCITY + i] = 0.0
@@ -230,49 +232,49 @@ def _rigid_outputs(y, ev, stem, row):
 
 
 @for_body(body_outputs, "compliant")
-def _compliant_outputs(y, ev, stem, row):
+def _compliant_outputs(y, ev, body, row):
     for i in range(3):
         row[L.OUT_STEM_POSITION + i] = y[L.Y_STEM_POSITION + i]
         row[L.OUT_STEM_VELOCITY + i] = y[L.Y_STEM_VELOCITY + i]
 
 
 @for_body(body_outputs, "structure")
-def _structure_outputs(y, ev, stem, row):
+def _structure_outputs(y, ev, body, row):
     load = ev[L.EV_LOAD:L.EV_LOAD + 3]
     force = ev[L.EV_HEAD_FORCE:L.EV_HEAD_FORCE + 3]
     for i in range(3):
-        row[L.OUT_STEM_POSITION + i] = structure.output_displacement(i, y, stem)
-        row[L.OUT_STEM_VELOCITY + i] = structure.output_velocity(i, y, stem)
-        ev[L.EV_STEM_ACCELERATION + i] = structure.output_acceleration(i, y, load, force, stem)
+        row[L.OUT_STEM_POSITION + i] = structure.output_displacement(i, y, body)
+        row[L.OUT_STEM_VELOCITY + i] = structure.output_velocity(i, y, body)
+        ev[L.EV_STEM_ACCELERATION + i] = structure.output_acceleration(i, y, load, force, body)
 
 
 @body_operation
-def body_response(model, stem):
+def body_response(model, body):
     """(the head's acceleration per newton on it, 1/kg; the body's damping of the head's velocity,
     1/s): what ``velocity_rate`` scales the contact's rates by and adds."""
 
 
 @for_body(body_response, "rigid")
-def _rigid_response(model, stem):
+def _rigid_response(model, body):
     return 1.0 / model[L.MASS_KG], 0.0
 
 
 @for_body(body_response, "compliant")
-def _compliant_response(model, stem):
+def _compliant_response(model, body):
     row = 0.0
     for i in range(3):
         k = L.STEM_DAMPING_N_S_M + 3 * i
-        row = max(row, abs(stem[k]) + abs(stem[k + 1]) + abs(stem[k + 2]))
+        row = max(row, abs(body[k]) + abs(body[k + 1]) + abs(body[k + 2]))
     return 1.0 / model[L.MASS_KG], row / model[L.MASS_KG]
 
 
 @for_body(body_response, "structure")
-def _structure_response(model, stem):
-    return structure.head_inverse_mass(stem), structure.velocity_rate(stem)
+def _structure_response(model, body):
+    return structure.head_inverse_mass(body), structure.velocity_rate(body)
 
 
 @kernel
-def velocity_rate(ev, impact_velocity_m_s, model, stem):
+def velocity_rate(ev, carried, model, body):
     """How fast the head's velocity reacts to itself, 1/s, from its evaluation record: the
     contact's dissipation, the support damping and friction's sensitivity to the sliding velocity
     (F_n max(|mu'|, mu/|v_t|)), over the head's mass, and the body's damping. It is the size of
@@ -282,55 +284,59 @@ def velocity_rate(ev, impact_velocity_m_s, model, stem):
     fn = ev[L.EV_NORMAL_FORCE]
     if fn > 0.0:
         depth = ev[L.EV_PENETRATION]
-        rate += damping_coefficient(model[L.STIFFNESS_N_M15] * depth * math.sqrt(depth), impact_velocity_m_s, model)
+        rate += damping_coefficient(model[L.STIFFNESS_N_M15] * depth * math.sqrt(depth), carried, model)
         vx, vy, vz = ev[L.EV_SLIDING_VELOCITY], ev[L.EV_SLIDING_VELOCITY + 1], ev[L.EV_SLIDING_VELOCITY + 2]
         speed = math.sqrt(vx * vx + vy * vy + vz * vz)
         level = ev[L.EV_FRICTION_LEVEL]
         slope = abs(friction_slope(speed, model, level))
         across = friction_coefficient(speed, model, level) / speed if speed > 0.0 else slope
         rate += fn * max(slope, across)
-    inverse_mass, body_rate = body_response(model, stem)
+    inverse_mass, body_rate = body_response(model, body)
     return rate * inverse_mass + body_rate
 
 
 @inline_kernel
-def penetration(y, clearance_m):
-    """delta = |p| - c of the head at state ``y`` (negative: free flight)."""
-    return math.sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]) - clearance_m
-
-
-@inline_kernel
-def state_derivative(y, ev, stem, dydt):
+def state_derivative(y, ev, body, dydt):
     """dy/dt from the state and its evaluation record: velocities, then accelerations."""
-    for i in range(3):
-        dydt[i] = y[3 + i]
-        dydt[3 + i] = ev[L.EV_ACCELERATION + i]
-    body_derivative(y, ev, stem, dydt)
+    for i in range(L.N_HEAD_COORDINATES):
+        dydt[L.Y_HEAD_POSITION + i] = y[L.Y_HEAD_VELOCITY + i]
+        dydt[L.Y_HEAD_VELOCITY + i] = ev[L.EV_ACCELERATION + i]
+    body_derivative(y, ev, body, dydt)
 
 
 @inline_kernel
-def evaluate(t, y, impact_velocity_m_s, problem, ev):
+def rhs(t, y, carried, problem, ev, dydt):
+    """f(t, y) into ``dydt``, with the evaluation record there into ``ev``: the model's one
+    right-hand side, as every method and the loop call it (``carried``: what the contact
+    carries, ``contact.begin``)."""
+    evaluate(t, y, carried, problem, ev)
+    state_derivative(y, ev, problem.body, dydt)
+
+
+@inline_kernel
+def evaluate(t, y, carried, problem, ev):
     """Evaluate the model of ``problem`` (``core.problem.Problem``) at state ``y`` (layout.Y_*:
     the head's p and p_dot, then the body's), writing the record ``ev`` (layout.EV_*).
 
     The call passes the four arrays the model needs, not the whole bundle: each array is seven
     machine words, and the model is evaluated six times an RKF45 step."""
-    evaluate_model(t, y, impact_velocity_m_s, problem.model, problem.stem, problem.table, problem.knots_per_s, ev)
+    evaluate_model(t, y, carried, problem.model, problem.body, problem.table, problem.knots_per_s, ev)
 
 
 @kernel
-def evaluate_model(t, y, impact_velocity_m_s, model, stem, table, knots_per_s, ev):
+def evaluate_model(t, y, carried, model, body, table, knots_per_s, ev):
     """``evaluate`` on the model's arrays.
 
-    ``stem`` is None for a rigid stem (the stem entries of ``ev`` are then left as they are),
+    ``body`` is None for a rigid stem (the stem entries of ``ev`` are then left as they are),
     the compliant stem's array (layout.STEM_*) or a structure's packed 2-D array
     (``structure``). numba compiles one version for each, with only that body's code
     (``couple_body``), so the rigid loop runs on fixed-size (6-entry) loops with no branch on the
     model: either costs it 25-35 %."""
     # load (3) and omega (3), contiguous in ev; the film's friction level, tabulated with the gait
     level = eval_forcing_and_level(t, table, knots_per_s, ev, L.EV_LOAD, model)
-    px, py, pz = y[0], y[1], y[2]
-    vx, vy, vz = y[3], y[4], y[5]
+    p, v = L.Y_HEAD_POSITION, L.Y_HEAD_VELOCITY
+    px, py, pz = y[p], y[p + 1], y[p + 2]
+    vx, vy, vz = y[v], y[v + 1], y[v + 2]
     r = math.sqrt(px * px + py * py + pz * pz)
     if r > 0.0:
         inv_r = 1.0 / r
@@ -339,7 +345,7 @@ def evaluate_model(t, y, impact_velocity_m_s, model, stem, table, knots_per_s, e
         nx, ny, nz = 0.0, 0.0, 0.0
     penetration = r - model[L.CLEARANCE_M]
     penetration_rate = vx * nx + vy * ny + vz * nz
-    fn = normal_force(penetration, penetration_rate, impact_velocity_m_s, model)
+    fn = normal_force(penetration, penetration_rate, carried, model)   # carried: the contact's delta-dot(-)
 
     # eq. 8: sliding velocity of the head's contact point over the cup
     wx, wy, wz = ev[L.EV_OMEGA], ev[L.EV_OMEGA + 1], ev[L.EV_OMEGA + 2]
@@ -355,7 +361,7 @@ def evaluate_model(t, y, impact_velocity_m_s, model, stem, table, knots_per_s, e
         scale = -mu * fn / speed  # eq. 21: a follower force opposing the sliding
         fx, fy, fz = scale * vtx, scale * vty, scale * vtz
 
-    # support damping (our extension; 0 = the paper's model): the stem, bone and soft tissue
+    # support damping (our extension; 0 = the paper's model): the body, bone and soft tissue
     # dissipate the head's motion relative to the cup
     damping = model[L.SUPPORT_DAMPING_N_S_M]
     inv_m = 1.0 / model[L.MASS_KG]
@@ -376,17 +382,18 @@ def evaluate_model(t, y, impact_velocity_m_s, model, stem, table, knots_per_s, e
     ev[L.EV_PENETRATION] = penetration
     ev[L.EV_PENETRATION_RATE] = penetration_rate
     ev[L.EV_FRICTION_LEVEL] = level
-    couple_body(y, model, stem, ev)
+    couple_body(y, model, body, ev)
 
 
 @kernel
-def write_sample(t, y, impact_velocity_m_s, problem, row):
+def write_sample(t, y, carried, problem, row):
     """Fill one output row (layout.OUT_*): state, model record, moment and Hertz stress."""
-    for i in range(6):
-        row[L.OUT_POSITION + i] = y[i]
+    for i in range(L.N_HEAD_COORDINATES):
+        row[L.OUT_POSITION + i] = y[L.Y_HEAD_POSITION + i]
+        row[L.OUT_VELOCITY + i] = y[L.Y_HEAD_VELOCITY + i]
     ev = row[L.OUT_EV:L.OUT_EV + L.N_EV]
-    evaluate(t, y, impact_velocity_m_s, problem, ev)
-    body_outputs(y, ev, problem.stem, row)
+    evaluate(t, y, carried, problem, ev)
+    body_outputs(y, ev, problem.body, row)
     model = problem.model
 
     # eq. 25, as the moment the femur supplies: I * d(omega)/dt minus the friction moment
@@ -409,12 +416,10 @@ def write_sample(t, y, impact_velocity_m_s, problem, row):
     else:
         row[L.OUT_CONTACT_RADIUS] = 0.0
         row[L.OUT_CONTACT_PRESSURE] = 0.0
-    row[L.OUT_IMPACT_VELOCITY] = impact_velocity_m_s
+    row[L.OUT_IMPACT_VELOCITY] = carried
 
 
 @allocating_kernel
-def derivative(t, y, impact_velocity, problem, dydt):
+def derivative(t, y, carried, problem, dydt):
     """f(t, y) of the state equation (eq. 31), for cross-checks against other solvers."""
-    ev = np.empty(L.N_EV)
-    evaluate(t, y, impact_velocity, problem, ev)
-    state_derivative(y, ev, problem.stem, dydt)
+    rhs(t, y, carried, problem, np.empty(L.N_EV), dydt)

@@ -15,7 +15,7 @@ import numpy as np
 class Problem(NamedTuple):
     """What a run or a linearization is made of."""
     model: np.ndarray              # the parameter vector (layout MASS_KG ...)
-    stem: np.ndarray | None        # the body behind the head: None (rigid), 1-D (compliant), 2-D (structure)
+    body: np.ndarray | None        # the body behind the head: None (rigid), 1-D (compliant), 2-D (structure)
     table: np.ndarray              # the gait's forcing spline table (core.forcing)
     knots_per_s: float             # its knots per second
     settings: np.ndarray           # the solver settings (layout SET_*)

@@ -14,9 +14,10 @@ from typing import NamedTuple
 import numpy as np
 
 from . import layout as L
-from . import common
+from . import common, contact
+from .common import combine_stages, stage_sum
 from .jit import implements, kernel
-from .model import evaluate, penetration, state_derivative
+from .model import rhs
 
 # Fehlberg (1969), formula 2 of table III.
 RKF45_C = np.array([0.0, 1 / 4, 3 / 8, 12 / 13, 1.0, 1 / 2])
@@ -31,6 +32,7 @@ RKF45_A = np.array([
 RKF45_B5 = np.array([16 / 135, 0.0, 6656 / 12825, 28561 / 56430, -9 / 50, 2 / 55])
 RKF45_B4 = np.array([25 / 216, 0.0, 1408 / 2565, 2197 / 4104, -1 / 5, 0.0])
 RKF45_E = RKF45_B5 - RKF45_B4
+RKF45_WEIGHTS = np.array([RKF45_B5, RKF45_E])   # the solution's weights, then the error's
 ERROR_EXPONENT = -1.0 / 5.0   # the error estimate is of order 4: h^(4+1)
 N_STAGES = 6
 
@@ -46,44 +48,32 @@ class RKF45Work(NamedTuple):
 
 
 @kernel
-def rk_stages(t, h, impact_velocity, problem, y, k, y_new, err, ev, track_penetration):
+def rk_stages(t, h, carried, problem, y, k, y_new, err, ev, track_penetration):
     """One embedded step from (t, y), with k[0] = f(t, y).
 
     Writes the 5th-order solution into ``y_new`` and the error estimate into ``err``; the stage
     states are formed in ``y_new`` too, before the solution replaces them (a kernel of ten
     arguments: the fewer words a call passes, the cheaper the step). Returns the deepest
-    penetration over the stages when ``track_penetration`` is set (else -inf): Fehlberg's stage 2
-    has zero weight in both solutions, so a contact force felt only there would be invisible to
-    the error estimate.
+    contact depth over the stages when ``track_penetration`` is set (else -inf): Fehlberg's
+    stage 2 has zero weight in both solutions, so a contact force felt only there would be
+    invisible to the error estimate.
     """
-    stem = problem.stem
     n = y.shape[0]
     deepest = -math.inf
     for s in range(1, N_STAGES):
         for i in range(n):
-            acc = 0.0
-            for j in range(s):
-                acc += RKF45_A[s, j] * k[j, i]
-            y_new[i] = y[i] + h * acc
+            y_new[i] = y[i] + h * stage_sum(RKF45_A, s, k, s, i)
         if track_penetration:
-            deepest = max(deepest, penetration(y_new, problem.model[L.CLEARANCE_M]))
-        evaluate(t + RKF45_C[s] * h, y_new, impact_velocity, problem, ev)
-        state_derivative(y_new, ev, stem, k[s])
-    for i in range(n):
-        acc = 0.0
-        e = 0.0
-        for s in range(N_STAGES):
-            acc += RKF45_B5[s] * k[s, i]
-            e += RKF45_E[s] * k[s, i]
-        y_new[i] = y[i] + h * acc
-        err[i] = h * e
+            deepest = max(deepest, contact.depth(y_new, problem.model))
+        rhs(t + RKF45_C[s] * h, y_new, carried, problem, ev, k[s])
+    combine_stages(y, k, RKF45_WEIGHTS, h, y_new, err)
     return deepest
 
 
 @implements(common.trial_step, inline=True)
-def trial_step(method, work, step, t, h, impact_velocity, problem, track_penetration, counters):
+def trial_step(method, work, step, t, h, carried, problem, track_penetration, counters):
     """The RKF45 step (``rk_stages``)."""
-    return rk_stages(t, h, impact_velocity, problem, step.y, work.k, step.y_new, step.err, step.ev,
+    return rk_stages(t, h, carried, problem, step.y, work.k, step.y_new, step.err, step.ev,
                      track_penetration)
 
 
@@ -99,7 +89,7 @@ def restart(method, work):
 
 
 @implements(common.step_cap, inline=True)
-def step_cap(method, work, step, t, impact_velocity, problem, counters):
+def step_cap(method, work, step, t, carried, problem, counters):
     return problem.settings[L.SET_MAX_STEP_S]
 
 
@@ -109,5 +99,5 @@ def error_exponent(method, work):
 
 
 @implements(common.step_accepted, inline=True)
-def step_accepted(method, work, step, h, impact_velocity, problem, counters):
+def step_accepted(method, work, step, h, carried, problem, counters):
     counters[L.COUNT_EXPLICIT_STEPS] += 1

@@ -32,11 +32,12 @@ from typing import NamedTuple
 import numpy as np
 
 from . import layout as L
-from . import common
+from . import common, contact
+from .common import combine_stages, stage_sum
 from .forcing import eval_forcing_and_level
 from .jacobian import state_jacobian
 from .jit import implements, inline_kernel, kernel
-from .model import evaluate, penetration, state_derivative
+from .model import rhs
 from .statemap import is_position, position_entry, velocity_entry
 
 # Rang & Angermann (2005), ROS34PW2.
@@ -57,6 +58,7 @@ ROS_B = np.array([2.4212380706095346e-01, -1.2232505839045147e+00, 1.54526025533
                   4.3586652150845900e-01])
 ROS_BHAT = np.array([3.7810903145819369e-01, -9.6042292212423178e-02, 5.0e-01, 2.1793326075422950e-01])
 ROS_E = ROS_B - ROS_BHAT
+ROS_WEIGHTS = np.array([ROS_B, ROS_E])           # the solution's weights, then the error's
 ROS_C = ROS_A.sum(axis=1)                      # alpha_i
 ROS_GAMMA_SUM = ROS_G.sum(axis=1) + ROS_GAMMA  # gamma_i
 ROS_STAGES = 4
@@ -132,7 +134,7 @@ def _lu_solve(a, piv, b, n):
 
 
 @kernel
-def step_jacobian(t, y, f0, impact_velocity, problem, jac, ft, ev, y_work):
+def step_jacobian(t, y, f0, carried, problem, jac, ft, ev, y_work):
     """J = df/dy (exact) and f_t = df/dt (forward difference) at (t, y), with f0 = f(t, y);
     ``ev`` and ``y_work`` are scratch.
 
@@ -140,9 +142,9 @@ def step_jacobian(t, y, f0, impact_velocity, problem, jac, ft, ev, y_work):
     to themselves: friction's slope in stick (~1e8 1/s), far less in sliding, 0 in free flight."""
     forcing = ev[L.EV_LOAD:L.EV_LOAD + L.N_FORCING]     # load, then angular velocity, at t
     level = eval_forcing_and_level(t, problem.table, problem.knots_per_s, forcing, 0, problem.model)
-    state_jacobian(y, forcing[0:3], forcing[3:6], level, impact_velocity, problem.model, problem.stem, jac)
-    evaluate(t + TIME_DIFFERENCE_S, y, impact_velocity, problem, ev)
-    state_derivative(y, ev, problem.stem, y_work)
+    state_jacobian(y, forcing[L.FORCING_LOAD:L.FORCING_LOAD + 3], forcing[L.FORCING_OMEGA:L.FORCING_OMEGA + 3], level,
+                   carried, problem.model, problem.body, jac)
+    rhs(t + TIME_DIFFERENCE_S, y, carried, problem, ev, y_work)
     n = y.shape[0]
     for i in range(n):
         ft[i] = (y_work[i] - f0[i]) / TIME_DIFFERENCE_S
@@ -159,7 +161,7 @@ def step_jacobian(t, y, f0, impact_velocity, problem, jac, ft, ev, y_work):
 
 
 @kernel
-def ros_stages(t, h, impact_velocity, problem, step, work, track_penetration):
+def ros_stages(t, h, carried, problem, step, work, track_penetration):
     """One ROS34PW2 step from (t, step.y) with f0 = f(t, y) and the ``jac``, ``ft`` of
     ``step_jacobian`` in ``work`` (``step_cap`` prepared them); ``work.k`` holds the four stages.
 
@@ -167,8 +169,7 @@ def ros_stages(t, h, impact_velocity, problem, step, work, track_penetration):
     returns the deepest stage penetration when ``track_penetration`` (else -inf), or +inf when
     I - gamma h J is singular (the caller rejects the step)."""
     y, f0, y_new, y_stage, err, ev = step.y, step.f0, step.y_new, step.y_stage, step.err, step.ev
-    k, jac, ft, lu, piv, rhs = work.k, work.jac, work.ft, work.lu, work.pivots, work.rhs
-    stem = problem.stem
+    k, jac, ft, lu, piv, solve = work.k, work.jac, work.ft, work.lu, work.pivots, work.rhs
     n = y.shape[0]
     half = n // 2
     g = ROS_GAMMA * h
@@ -190,53 +191,39 @@ def ros_stages(t, h, impact_velocity, problem, step, work, track_penetration):
                 k[0, i] = h * f0[i] + ROS_GAMMA_SUM[0] * h * h * ft[i]
         else:
             for i in range(n):
-                acc = 0.0
-                for j in range(s):
-                    acc += ROS_A[s, j] * k[j, i]
-                y_stage[i] = y[i] + acc
+                y_stage[i] = y[i] + stage_sum(ROS_A, s, k, s, i)
             if track_penetration:
-                deepest = max(deepest, penetration(y_stage, problem.model[L.CLEARANCE_M]))
-            evaluate(t + ROS_C[s] * h, y_stage, impact_velocity, problem, ev)
-            state_derivative(y_stage, ev, stem, rhs)
+                deepest = max(deepest, contact.depth(y_stage, problem.model))
+            rhs(t + ROS_C[s] * h, y_stage, carried, problem, ev, solve)
             for i in range(n):
-                acc = 0.0
-                for j in range(s):
-                    acc += ROS_G[s, j] * k[j, i]
-                y_stage[i] = acc            # the stage state is no longer needed
+                y_stage[i] = stage_sum(ROS_G, s, k, s, i)   # the stage state is no longer needed
             for r in range(half):
                 row = velocity_entry(r, n)
                 position = position_entry(r, n)
                 coupling = 0.0
                 for j in range(n):
                     coupling += jac[row, j] * y_stage[j]
-                k[s, position] = h * rhs[position] + ROS_GAMMA_SUM[s] * h * h * ft[position] + h * y_stage[row]
-                k[s, row] = h * rhs[row] + ROS_GAMMA_SUM[s] * h * h * ft[row] + h * coupling
-        for r in range(half):               # r2 + g A_x r1, into rhs (free now)
+                k[s, position] = h * solve[position] + ROS_GAMMA_SUM[s] * h * h * ft[position] + h * y_stage[row]
+                k[s, row] = h * solve[row] + ROS_GAMMA_SUM[s] * h * h * ft[row] + h * coupling
+        for r in range(half):               # r2 + g A_x r1, into solve (free now)
             row = velocity_entry(r, n)
             acc = k[s, row]
             for c in range(half):
                 acc += g * jac[row, position_entry(c, n)] * k[s, position_entry(c, n)]
-            rhs[r] = acc
-        _lu_solve(lu, piv, rhs, half)
+            solve[r] = acc
+        _lu_solve(lu, piv, solve, half)
         for r in range(half):
-            k[s, velocity_entry(r, n)] = rhs[r]
-            k[s, position_entry(r, n)] += g * rhs[r]
-    for i in range(n):
-        acc = 0.0
-        e = 0.0
-        for s in range(ROS_STAGES):
-            acc += ROS_B[s] * k[s, i]
-            e += ROS_E[s] * k[s, i]
-        y_new[i] = y[i] + acc
-        err[i] = e
+            k[s, velocity_entry(r, n)] = solve[r]
+            k[s, position_entry(r, n)] += g * solve[r]
+    combine_stages(y, k, ROS_WEIGHTS, 1.0, y_new, err)    # the stages are increments, not slopes
     return deepest
 
 
 @implements(common.trial_step, inline=True)
-def trial_step(method, work, step, t, h, impact_velocity, problem, track_penetration, counters):
+def trial_step(method, work, step, t, h, carried, problem, track_penetration, counters):
     """The ROS34PW2 step (``ros_stages``), counted."""
     counters[L.COUNT_FACTORIZATIONS] += 1
-    return ros_stages(t, h, impact_velocity, problem, step, work, track_penetration)
+    return ros_stages(t, h, carried, problem, step, work, track_penetration)
 
 
 @inline_kernel
@@ -269,10 +256,10 @@ def restart(method, work):
 
 
 @implements(common.step_cap, inline=True)
-def step_cap(method, work, step, t, impact_velocity, problem, counters):
+def step_cap(method, work, step, t, carried, problem, counters):
     memory, settings = work.memory, problem.settings
     if memory[MEMORY_STALE] != 0.0:      # J and f_t at (t, y); a rejected step keeps them
-        memory[MEMORY_VELOCITY_RATE] = step_jacobian(t, step.y, step.f0, impact_velocity, problem, work.jac,
+        memory[MEMORY_VELOCITY_RATE] = step_jacobian(t, step.y, step.f0, carried, problem, work.jac,
                                                      work.ft, step.ev, step.f_new)
         counters[L.COUNT_JACOBIANS] += 1
         memory[MEMORY_STALE] = 0.0
@@ -285,6 +272,6 @@ def error_exponent(method, work):
 
 
 @implements(common.step_accepted, inline=True)
-def step_accepted(method, work, step, h, impact_velocity, problem, counters):
+def step_accepted(method, work, step, h, carried, problem, counters):
     counters[L.COUNT_IMPLICIT_STEPS] += 1
     work.memory[MEMORY_STALE] = 1.0

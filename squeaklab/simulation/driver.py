@@ -137,7 +137,7 @@ def _integrate(setup: Setup, start: _Start, n_out: int, progress: ProgressCallba
     # progress checkpoints; a zero-length run makes one call that writes sample 0
     checkpoints = np.linspace(t0, t_end, PROGRESS_WINDOWS + 1)[1:] if t_end > t0 else [t0]
     method = METHODS[cfg.solver.method]
-    work, step = loop_arrays(method, problem.stem)
+    work, step = loop_arrays(method, problem.body)
     for t_stop in checkpoints:
         advance(state, counters, onsets, t_stop, t_end, problem, out, method, work, step)
         if progress is not None:
