@@ -29,7 +29,7 @@ def analyze(run_path: str, out: str) -> tuple[float, float, float, float]:
                             stdout=subprocess.PIPE, text=True)
     answer_s, lines = None, []
     for line in proc.stdout:
-        if answer_s is None and "(summary.json, report.md)" in line:
+        if answer_s is None and "(drawing the figures)" in line:
             answer_s = time.perf_counter() - start
         lines.append(line)
     if proc.wait() != 0:

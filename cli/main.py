@@ -185,7 +185,8 @@ def analyze_command(
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Report on a simulation or a recorded squeak: report.html, report.md, figures/, summary.json.
-    The answer line comes as soon as summary.json and report.md are written; the figures follow."""
+    The answer line comes as soon as summary.json and report.md are written; the figures follow,
+    and the folder appears whole once they are drawn."""
     from squeaklab.report.run_report import analyze_source
 
     progress = _progress("analyze", quiet)
@@ -193,11 +194,11 @@ def analyze_command(
     def answer(folder, line):
         if progress is not None:
             progress.clear()
-        _say(f"wrote {folder}/ (summary.json, report.md): {line}")
+        _say(f"{folder}/: {line}" + ("" if no_figures else " (drawing the figures)"))
 
     path, _ = analyze_source(source, out, at_s=at_s, channel=channel, overwrite=overwrite, voicing_db=voicing_db,
                              progress=progress, body=body, figures=not no_figures, on_answer=answer)
-    _say(f"wrote {path}/report.html" + ("" if no_figures else " and figures/"))
+    _say(f"wrote {path}/ (report.html, report.md, summary.json" + (")" if no_figures else ", figures/)"))
 
 
 @app.command("compare")
@@ -412,9 +413,11 @@ def _one_line_warnings():
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line on ``argv``; returns the exit code."""
+    from squeaklab.base import files
     from squeaklab.base.errors import Interrupted, SqueaklabError
 
     arguments = list(sys.argv[1:] if argv is None else argv)
+    written_before = len(files.committed_since(0))
     previous = {s: signal.signal(s, _interrupt) for s in SIGNAL_EXIT}
     warned = _one_line_warnings()
     try:
@@ -431,9 +434,12 @@ def main(argv: list[str] | None = None) -> int:
     except (Interrupted, KeyboardInterrupt) as exc:
         name, code = ((exc.signal_name, exc.exit_code) if isinstance(exc, Interrupted)
                       else ("SIGINT", 130))
-        resume = ("; the finished cases are kept: the same command again resumes the sweep"
-                  if _command_name(arguments) == "sweep" else "")
-        typer.echo(f"\nerror: interrupted by {name}; partly written outputs were removed{resume}", err=True)
+        kept = files.committed_since(written_before)
+        happened = ("the finished cases are kept: the same command again resumes the sweep"
+                    if _command_name(arguments) == "sweep" else
+                    f"kept what was finished ({', '.join(map(str, kept))}); nothing else was written" if kept else
+                    "nothing was written, and what was there before is untouched")
+        typer.echo(f"\nerror: interrupted by {name}; {happened}", err=True)
         return code
     except MemoryError:
         typer.echo("error: out of memory; lower solver.sample_rate_Hz, gait.cycles or the number of "

@@ -161,3 +161,27 @@ def test_ruff_finds_nothing():
     command = [sys.executable, "-m", "ruff", "check", "--no-cache", "--output-format", "concise", str(ROOT)]
     done = subprocess.run(command, capture_output=True, text=True, cwd=ROOT)
     assert done.returncode == 0, done.stdout + done.stderr
+
+
+MAX_FUNCTION_CODE_LINES = 60
+
+
+def _code_lines(lines: list[str], node: ast.FunctionDef) -> int:
+    """A function's lines that hold code: not its docstring, blank lines or comments."""
+    first = node.body[0]
+    start = first.lineno
+    if isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant) and isinstance(first.value.value, str):
+        start = first.end_lineno + 1
+    return sum(1 for line in lines[start - 1:node.end_lineno] if line.strip() and not line.strip().startswith("#"))
+
+
+def test_no_function_is_longer_than_sixty_code_lines():
+    too_long = []
+    for path in [*(ROOT / "squeaklab").rglob("*.py"), *(ROOT / "cli").rglob("*.py")]:
+        source = path.read_text()
+        lines = source.splitlines()
+        for node in ast.walk(ast.parse(source)):
+            if (isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef))
+                    and (n := _code_lines(lines, node)) > MAX_FUNCTION_CODE_LINES):
+                too_long.append(f"{path.relative_to(ROOT)}:{node.lineno} {node.name} ({n})")
+    assert too_long == []

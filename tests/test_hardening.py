@@ -328,6 +328,55 @@ def test_a_signal_mid_run_is_one_message_and_leaves_nothing(tmp_path, signame, c
     assert files_in(tmp_path) == []
 
 
+def _analyze_until_the_figures(run_path: Path, out: Path, *extra: str) -> subprocess.Popen:
+    """``analyze`` in a process of its own, returned once it has printed its answer line: it is
+    drawing the figures then (the answer comes before any of them)."""
+    script = "import sys; from squeaklab.cli.main import main; sys.exit(main(sys.argv[1:]))"
+    proc = subprocess.Popen([sys.executable, "-c", script, "analyze", str(run_path), "--out", str(out), *extra],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=dict(os.environ, PYTHONUNBUFFERED="1"))
+    line = proc.stdout.readline()
+    assert "drawing the figures" in line, line + proc.stderr.read()
+    return proc
+
+
+@pytest.mark.parametrize("overwrite", [False, True], ids=["new", "overwrite"])
+@pytest.mark.parametrize("signame, code", [("SIGINT", 130), ("SIGTERM", 143)])
+def test_a_report_interrupted_during_its_figures_leaves_no_folder_and_the_old_one_whole(
+        tmp_path, run_file, signame, code, overwrite):
+    import signal
+
+    out = tmp_path / "rep"
+    if overwrite:                                  # the user's previous, complete report
+        out.mkdir()
+        (out / "report.html").write_text("the previous report")
+    before = files_in(tmp_path)
+    proc = _analyze_until_the_figures(run_file[0], out, *(["--overwrite"] if overwrite else []))
+    proc.send_signal(getattr(signal, signame))
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == code, err
+    assert f"interrupted by {signame}; nothing was written, and what was there before is untouched" in err
+    assert "Traceback" not in err
+    assert files_in(tmp_path) == before
+    if overwrite:
+        assert (out / "report.html").read_text() == "the previous report"
+
+
+def test_a_killed_report_leaves_only_a_temporary_folder_that_the_next_run_removes(tmp_path, run_file):
+    import signal
+
+    out = tmp_path / "rep"
+    proc = _analyze_until_the_figures(run_file[0], out)
+    proc.send_signal(signal.SIGKILL)
+    proc.communicate(timeout=60)
+    left = [p.name for p in tmp_path.iterdir()]
+    assert len(left) == 1 and left[0].startswith(".sqk-") and not out.exists(), left
+    result = run_cli("analyze", run_file[0], "--out", out, "--no-figures", "--quiet")
+    assert result.exit_code == 0, result.output
+    assert [p.name for p in tmp_path.iterdir()] == ["rep"]
+    assert {p.name for p in out.iterdir()} == {"summary.json", "report.md", "report.html"}
+
+
 def test_stale_temp_files_of_our_naming_are_removed_on_the_next_write(tmp_path):
     from squeaklab.base import files
 

@@ -169,17 +169,19 @@ def test_the_answer_comes_before_the_figures_and_no_figures_leaves_them_out(tmp_
 
     def answer(folder, line):
         seen["line"] = line
-        seen["files"] = {p.name for p in folder.iterdir()}
-        seen["figures"] = list((folder / "figures").iterdir())
+        seen["folder"] = folder
+        seen["there"] = folder.exists()           # the folder appears whole, after the figures
+        seen["building"] = [sorted(p.name for p in d.iterdir()) for d in tmp_path.iterdir() if d.is_dir()]
 
     path, line = analyze_source(run_path, tmp_path / "early", on_answer=answer)
     assert seen["line"] == line and line.startswith("squeaks yes (negative slope)")
-    assert seen["files"] == {"summary.json", "report.md", "figures"} and seen["figures"] == []
+    assert seen["folder"] == path and not seen["there"]
+    assert seen["building"] == [["report.md", "summary.json"]]      # beside the target: no figure drawn yet
     assert len(list((path / "figures").iterdir())) >= 10 and (path / "report.html").is_file()
 
     result = run_cli("analyze", run_path, "--out", tmp_path / "plain", "--no-figures", "--quiet")
     assert result.exit_code == 0, result.output
     first, last = result.stdout.strip().splitlines()
-    assert first.endswith(line) and "(summary.json, report.md)" in first and last.endswith("report.html")
+    assert first.endswith(line) and last.endswith("(report.html, report.md, summary.json)")
     assert {p.name for p in (tmp_path / "plain").iterdir()} == {"summary.json", "report.md", "report.html"}
     assert "figures/" not in (tmp_path / "plain" / "report.md").read_text()

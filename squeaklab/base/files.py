@@ -36,6 +36,9 @@ import numpy as np
 from .budget import human_bytes
 from .errors import OutputError, SqueaklabError, WriteError, name
 
+# every output this process has committed, in order (an interrupted command says what it kept)
+_COMMITTED: list[Path] = []
+
 TEMP_PREFIX = ".sqk-"
 TEMP_SUFFIX = ".part"
 OLD_SUFFIX = ".old"
@@ -287,7 +290,14 @@ def write_files(items: list[tuple[Path, Callable[[BinaryIO], None]]], *,
         _undo(temps, committed)
         _raise_as_fault(exc, current)
         raise
+    _COMMITTED.extend(targets)
     return targets
+
+
+def committed_since(count: int) -> list[Path]:
+    """The outputs this process committed after the first ``count`` (``len(committed_since(0))``
+    is how many so far)."""
+    return list(_COMMITTED[count:])
 
 
 def _undo(temps: list[Path], committed: list[Path]) -> None:
@@ -338,6 +348,7 @@ def write_folder(path: str | Path, fill: Callable[[Path], None], *,
         shutil.rmtree(tmp, ignore_errors=True)
         _raise_as_fault(exc, target)
         raise
+    _COMMITTED.append(target)
     return target
 
 

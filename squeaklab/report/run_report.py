@@ -281,38 +281,39 @@ def render_figures(keys: list[str], make_figure, folder: Path, progress=None) ->
 
 @dataclass(frozen=True)
 class ReportOptions:
-    """How a report is written: ``figures`` False leaves them out (for scripts); ``on_answer(folder)``
-    is called once summary.json and report.md are in place, before any figure is drawn."""
+    """How a report is written: ``figures`` False leaves them out (for scripts); ``on_answer(summary)``
+    is called with summary.json's content once it and report.md are written, before any figure is
+    drawn (the folder is not in place yet: it is, whole, when the call that writes it returns)."""
     figures: bool = True
-    on_answer: Callable[[Path], None] | None = None
+    on_answer: Callable[[dict], None] | None = None
 
 
 def _write_report(out: Path, document: Document, figures: list[tuple[str, str]], make_figure,
                   summary: dict, overwrite: bool, progress=None, cost_s: dict | None = None,
                   options: ReportOptions = ReportOptions()) -> Path:
-    """The report folder in two steps, so that the answer does not wait for the drawing: the
-    folder with summary.json and report.md moved into place at once (atomically), then each
-    figure (each file atomically), and report.html last: a folder with report.html is complete."""
+    """The report folder, whole or not at all: built beside ``out`` (summary.json and report.md,
+    the answer, then the figures and report.html last) and moved into place in one rename once
+    complete. An interrupt leaves no new folder, and with ``overwrite`` the old one untouched;
+    a SIGKILL leaves a temporary folder the next write to ``out`` removes (``files.write_folder``)."""
     figures = figures if options.figures else []
     doc = Document(document.title, document.sections
                    + ([Section("Figures", [Figure(f"figures/{key}.png", caption) for key, caption in figures])]
                       if figures else []))
-
-    def fill(folder: Path):
-        if figures:
-            (folder / "figures").mkdir()
-        (folder / "summary.json").write_text(files.to_json(summary))
-        (folder / "report.md").write_text(to_markdown(doc))
-
-    path = files.write_folder(out, fill, overwrite=overwrite)
-    if options.on_answer is not None:
-        options.on_answer(path)
     # the costliest first, so that two workers finish together (longest-first scheduling)
     keys = sorted((key for key, _ in figures), key=lambda key: -(cost_s or {}).get(key, 0.0))
-    if keys:
-        render_figures(keys, make_figure, path, progress)
-    files.write_text(path / "report.html", to_html(doc, path), overwrite=False)
-    return path
+    text = files.to_json(summary)
+
+    def fill(folder: Path):
+        (folder / "summary.json").write_text(text)
+        (folder / "report.md").write_text(to_markdown(doc))
+        if options.on_answer is not None:
+            options.on_answer(json.loads(text))
+        if keys:
+            (folder / "figures").mkdir()
+            render_figures(keys, make_figure, folder, progress)
+        (folder / "report.html").write_text(to_html(doc, folder))
+
+    return files.write_folder(out, fill, overwrite=overwrite)
 
 
 def analyze_run_report(run, out, at_s: list[float] | None = None, overwrite: bool = False,
@@ -418,8 +419,8 @@ def analyze_source(source: str | Path, out: str | Path | None = None, *, at_s=No
     The folder defaults to ``<source>-report`` beside the source. ``voicing_db`` (recordings
     only) is how far a frame's strongest harmonic must stand above its local floor; ``body``
     (results only) which body's vibration is analyzed; ``figures`` False leaves the figures out;
-    ``on_answer(folder, line)`` is called with the one-line summary as soon as summary.json and
-    report.md are written, before the figures are drawn."""
+    ``on_answer(folder, line)`` is called with the folder the report will be and the one-line
+    summary as soon as summary.json and report.md are written, before the figures are drawn."""
     source = Path(source)
     suffix = "" if body == "head" else f"-{body}"          # a stem's report beside the head's, not over it
     out = Path(files.require_name(out)) if out is not None else source.with_name(f"{source.stem}{suffix}-report")
@@ -431,12 +432,12 @@ def analyze_source(source: str | Path, out: str | Path | None = None, *, at_s=No
                              "simulation has no noise floor to set it against)")
     files.check_output(out, overwrite=overwrite, folder=True, inputs=[source])
 
-    def answer_of(folder: Path) -> str:
-        line = summary_line(json.loads((folder / "summary.json").read_text()))
+    def answer_of(summary: dict) -> str:
+        line = summary_line(summary)
         return f"{body} vibration: {line}" if body != "head" else line
 
-    options = ReportOptions(figures, None if on_answer is None else (lambda folder: on_answer(folder,
-                                                                                              answer_of(folder))))
+    options = ReportOptions(figures, None if on_answer is None else (lambda summary: on_answer(out,
+                                                                                               answer_of(summary))))
     if kind == "result":
         from ..simulation.result import load_result
 
@@ -446,4 +447,4 @@ def analyze_source(source: str | Path, out: str | Path | None = None, *, at_s=No
 
         path = analyze_audio_report(read_recording(source, channel), out, at_s, overwrite, progress, voicing_db,
                                     options)
-    return path, answer_of(path)
+    return path, answer_of(json.loads((path / "summary.json").read_text()))

@@ -400,6 +400,50 @@ def _mode_lines(tables: list[ModeTable], asked_s=(), period_s: float | None = No
     return lines
 
 
+def _run_track(run_path, period_s: float) -> tuple:
+    """(time in the cycle, f0) of the sounding frames of the run in ``run_path``."""
+    from ..analysis.compare import f0_of_run
+    from ..simulation.result import load_result
+
+    sounding = f0_of_run(load_result(run_path), Path(run_path).stem)
+    return sounding.time_s % period_s, sounding.f0_Hz
+
+
+def _calibration_line(calibration) -> str:
+    found = calibration.critical
+    onset = (f"puts the critical {found.key} at {found.value:.3g}" if found.value is not None
+             else f"leaves the critical {found.key} unfound ({found.status})")
+    return (f"support.damping_N_s_m = {calibration.damping_N_s_m:.5g} N s/m {onset}; as a modal "
+            f"damping ratio of the pendulum mode that is {calibration.modal_damping_ratio:.3g} at the "
+            f"onset ({calibration.pendulum_frequency_Hz:.0f} Hz)")
+
+
+def _map_lines(s: dict) -> list[str]:
+    """The map's summary ``s`` in words: where it is unstable (or the least stable mode), and
+    by which mechanism."""
+    where = (" (non-oscillatory divergence)" if s["max_growth_divergent"] else
+             f" ({s['max_growth_frequency_Hz']:.0f} Hz, {s['max_oscillatory_growth_motion']})")
+    if s["unstable_fraction"] > 0:
+        lines = [f"unstable over {100 * s['unstable_fraction']:.1f} % of the gait; fastest growth "
+                 f"{s['max_growth_rate_1_s']:.3g} 1/s at t = {s['max_growth_time_s']:.3f} s{where}"]
+    else:
+        lines = [f"stable over the whole gait; the least stable mode decays at "
+                 f"{-s['max_growth_rate_1_s']:.3g} 1/s at t = {s['max_growth_time_s']:.3f} s{where}"]
+    mechanisms = s["self_excited_mechanism_fraction"]
+    if any(mechanisms.values()):
+        lines.append("self-excited by " + ", ".join(f"{name} over {100 * share:.1f} % of the gait"
+                                                    for name, share in mechanisms.items() if share))
+    return lines
+
+
+def _critical_lines(critical) -> list[str]:
+    onset_at = (f", first self-excited at t = {critical.at_time_s:.3f} s"
+                + (f", {critical.frequency_Hz:.0f} Hz" if critical.frequency_Hz is not None else "")
+                if critical.value is not None else f" ({critical.search[0]:g} to {critical.search[1]:g})")
+    return [critical_text(critical) + onset_at] + (film_onset_lines(critical.film) if critical.film is not None
+                                                   else [])
+
+
 def stability_report(source=None, *, overrides=None, out, points: int = DEFAULT_POINTS,
                      run_path=None, critical_friction: bool = False,
                      target_static_friction: float | None = None, modes_at_s=(), overwrite: bool = False,
@@ -426,50 +470,23 @@ def stability_report(source=None, *, overrides=None, out, points: int = DEFAULT_
     files.check_output(out, overwrite=overwrite, folder=True,
                        inputs=[p for p in (source if isinstance(source, (str, Path)) else None,
                                            run_path) if p is not None])
-    track = None
-    if run_path is not None:
-        from ..analysis.compare import f0_of_run
-        from ..simulation.result import load_result
-
-        sounding = f0_of_run(load_result(run_path), Path(run_path).stem)
-        track = (sounding.time_s % cfg.gait.period_s, sounding.f0_Hz)
+    track = _run_track(run_path, cfg.gait.period_s) if run_path is not None else None
     lines = []
     calibration = None
     if target_static_friction is not None:
         stage("damping calibration")
         calibration = calibrate_damping(target_static_friction, setup, points=points)
         setup = setup.with_values({"support.damping_N_s_m": calibration.damping_N_s_m})
-        found = calibration.critical
-        onset = (f"puts the critical {found.key} at {found.value:.3g}" if found.value is not None
-                 else f"leaves the critical {found.key} unfound ({found.status})")
-        lines.append(f"support.damping_N_s_m = {calibration.damping_N_s_m:.5g} N s/m {onset}; as a modal "
-                     f"damping ratio of the pendulum mode that is {calibration.modal_damping_ratio:.3g} at the "
-                     f"onset ({calibration.pendulum_frequency_Hz:.0f} Hz)")
+        lines.append(_calibration_line(calibration))
     stage("map")
     m = stability(setup, points=points)
     if critical_friction and calibration is None:
         stage("critical friction")
     critical = calibration.critical if calibration else (find_critical_friction(setup, points=points)
                                                          if critical_friction else None)
-    s = m.summary()
-    where = (" (non-oscillatory divergence)" if s["max_growth_divergent"] else
-             f" ({s['max_growth_frequency_Hz']:.0f} Hz, {s['max_oscillatory_growth_motion']})")
-    if s["unstable_fraction"] > 0:
-        lines.append(f"unstable over {100 * s['unstable_fraction']:.1f} % of the gait; fastest growth "
-                     f"{s['max_growth_rate_1_s']:.3g} 1/s at t = {s['max_growth_time_s']:.3f} s{where}")
-    else:
-        lines.append(f"stable over the whole gait; the least stable mode decays at "
-                     f"{-s['max_growth_rate_1_s']:.3g} 1/s at t = {s['max_growth_time_s']:.3f} s{where}")
-    mechanisms = s["self_excited_mechanism_fraction"]
-    if any(mechanisms.values()):
-        lines.append("self-excited by " + ", ".join(f"{name} over {100 * share:.1f} % of the gait"
-                                                    for name, share in mechanisms.items() if share))
+    lines += _map_lines(m.summary())
     if critical is not None and calibration is None:
-        onset_at = (f", first self-excited at t = {critical.at_time_s:.3f} s"
-                    + (f", {critical.frequency_Hz:.0f} Hz" if critical.frequency_Hz is not None else "")
-                    if critical.value is not None else f" ({critical.search[0]:g} to {critical.search[1]:g})")
-        lines.append(critical_text(critical) + onset_at)
-        lines += film_onset_lines(critical.film) if critical.film is not None else []
+        lines += _critical_lines(critical)
     if critical is not None:
         stage("root locus")
     locus = onset_root_locus(setup, critical) if critical is not None else None
