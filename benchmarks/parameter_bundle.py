@@ -14,8 +14,10 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 from typing import NamedTuple
 
@@ -49,9 +51,9 @@ print(json.dumps([run.metadata["wall_time_s"], run.digest()]))
 """
 
 
-def one(overrides: list[str], bundle: str) -> tuple[float, str]:
+def one(overrides: list[str], bundle: str, cache: str) -> tuple[float, str]:
     done = subprocess.run([sys.executable, "-c", RUN, str(HERE), json.dumps(overrides), bundle],
-                          capture_output=True, text=True, check=True)
+                          capture_output=True, text=True, check=True, env=dict(os.environ, NUMBA_CACHE_DIR=cache))
     wall, digest = json.loads(done.stdout.strip().splitlines()[-1])
     return wall, digest
 
@@ -61,14 +63,17 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=5)
     args = parser.parse_args()
     bundles = ("array", "tuple")
-    for overrides in CASES.values():           # compile each variant into the cache first
-        for bundle in bundles:
-            one(overrides, bundle)
-    found = {(case, b): [] for case in CASES for b in bundles}
-    for round_index in range(args.rounds):
-        for case, overrides in CASES.items():
-            for bundle in bundles if round_index % 2 == 0 else reversed(bundles):
-                found[(case, bundle)].append(one(overrides, bundle))
+    # a cache of its own: an index that holds the tuple's overloads cannot be read where this
+    # module is not importable (every other process)
+    with tempfile.TemporaryDirectory() as cache:
+        for overrides in CASES.values():           # compile each variant into the cache first
+            for bundle in bundles:
+                one(overrides, bundle, cache)
+        found = {(case, b): [] for case in CASES for b in bundles}
+        for round_index in range(args.rounds):
+            for case, overrides in CASES.items():
+                for bundle in bundles if round_index % 2 == 0 else reversed(bundles):
+                    found[(case, bundle)].append(one(overrides, bundle, cache))
     print(f"{'case':20s} {'array':>8s} {'tuple':>8s} {'tuple/array':>11s}  results   "
           f"(integration wall time, fastest of {args.rounds} rounds of fresh processes in alternation)")
     for case in CASES:

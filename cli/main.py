@@ -126,7 +126,7 @@ def simulate_command(
     wav: bool = typer.Option(False, "--wav", metavar="", help="Also write the listening WAV into audio_out/."),
 ) -> None:
     """Integrate the head-in-cup model over the configured gait cycles."""
-    from squeaklab.report.simulation_files import simulate_files
+    from squeaklab.commands.simulate import simulate_files
 
     written = simulate_files(source, overrides, out, overwrite=overwrite, wav=wav,
                              progress=_progress("simulate", quiet))
@@ -154,7 +154,7 @@ def listen_command(
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Write a WAV of the head (or stem) vibration and a JSON sidecar with the scale, to listen to."""
-    from squeaklab.sound.listening import listen_to_file
+    from squeaklab.commands.listen import listen_to_file
 
     listening, wav_path, sidecar = listen_to_file(source, out, axis=axis, repeat=repeat, rate=rate,
                                                   gain_m_s2_per_full_scale=gain_m_s2_per_full_scale, pcm16=pcm16,
@@ -187,7 +187,7 @@ def analyze_command(
     """Report on a simulation or a recorded squeak: report.html, report.md, figures/, summary.json.
     The answer line comes as soon as summary.json and report.md are written; the figures follow,
     and the folder appears whole once they are drawn."""
-    from squeaklab.report.run_report import analyze_source
+    from squeaklab.commands.analyze import analyze_source
 
     progress = _progress("analyze", quiet)
 
@@ -216,7 +216,7 @@ def compare_command(
     overwrite: bool = OVERWRITE_OPTION,
 ) -> None:
     """Predicted squeak f0 of runs beside recordings and published measurements."""
-    from squeaklab.report.compare_report import compare_files
+    from squeaklab.commands.compare import compare_files
 
     path, words = compare_files(list(run_paths or []), list(recording_paths), out, channel=channel,
                                 start_s=start_s, end_s=end_s, overwrite=overwrite)
@@ -249,7 +249,7 @@ def stability_command(
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Linear (complex-eigenvalue) stability of steady sliding over the gait."""
-    from squeaklab.report.stability_report import stability_report
+    from squeaklab.commands.stability import stability_report
 
     path, lines = stability_report(source, overrides=overrides, out=out, points=points, run_path=run_path,
                                    critical_friction=critical_friction, target_static_friction=target_static_friction,
@@ -270,7 +270,7 @@ def structure_command(
 ) -> None:
     """The stem's structure (stem.model = beam or matrices): its own modes with the head on,
     their shapes, and its matrices as a file to edit and feed back in (stem.file)."""
-    from squeaklab.report.structure_report import structure_report
+    from squeaklab.commands.structure import structure_report
 
     path, lines = structure_report(source, overrides=overrides, out=out, overwrite=overwrite,
                                    progress=_progress("structure", quiet, unit="stages"))
@@ -326,7 +326,7 @@ def sweep_command(
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Run a design sweep over any config keys (resumable), tabulate and plot it."""
-    from squeaklab.sweep import sweep_from_options
+    from squeaklab.commands.sweep import sweep_from_options
 
     outcome = sweep_from_options(source, overrides, params, spec, out, yes=yes, critical_friction=critical_friction,
                                  friction_range=friction_range, tolerance=tolerance, critical_method=critical_method,

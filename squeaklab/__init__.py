@@ -10,7 +10,8 @@ them take. Heavy modules (numba, scipy) load on first use.
 The folders follow the data (``docs/architecture.md``): ``inputs`` (config, gait, Setup) ->
 ``core`` (compiled physics) -> ``simulation`` (driver, result file) and ``linear`` (stability)
 -> ``analysis`` (which asks ``linear`` whether friction feeds a tone) -> ``sound`` and
-``report`` -> ``sweep``; ``base`` holds the plumbing and ``cli`` the command line.
+``report`` -> ``sweep`` -> ``commands`` (one module per command); ``base`` holds the plumbing
+and ``cli`` the command line.
 """
 from __future__ import annotations
 

@@ -21,6 +21,7 @@ ALLOWED = {
     "sound": {"base", "inputs", "simulation", "analysis"},
     "report": {"base", "inputs", "simulation", "analysis", "linear", "sound"},
     "sweep": {"base", "inputs", "simulation", "analysis", "linear", "report"},
+    "commands": {"base", "inputs", "simulation", "analysis", "linear", "sound", "report", "sweep"},
 }
 FOLDERS = {p.name for p in PACKAGE.iterdir() if (p / "__init__.py").is_file()}
 

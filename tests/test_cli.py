@@ -156,8 +156,8 @@ def test_every_command_that_writes_progress_takes_quiet():
 
 
 def test_the_stability_and_structure_commands_report_each_stage(tmp_path):
-    from squeaklab.report.stability_report import stability_report
-    from squeaklab.report.structure_report import STRUCTURE_STAGES, structure_report
+    from squeaklab.commands.stability import stability_report
+    from squeaklab.commands.structure import STRUCTURE_STAGES, structure_report
 
     seen = []
     stability_report(overrides=["friction.law=coulomb", "stem.model=compliant"], out=tmp_path / "map", points=20,

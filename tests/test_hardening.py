@@ -298,12 +298,12 @@ def test_parse_errors_are_one_line_exit_2(run_file, args, fragment):
 
 def test_an_unexpected_error_is_one_line_exit_70(monkeypatch, tmp_path):
     """A bug (here: the simulation the command calls raises a ValueError) is one line, exit 70."""
-    import squeaklab.report.simulation_files
+    import squeaklab.commands.simulate
 
     def broken(*args, **kwargs):
         raise ValueError("boom")
 
-    monkeypatch.setattr(squeaklab.report.simulation_files, "simulate", broken)
+    monkeypatch.setattr(squeaklab.commands.simulate, "simulate", broken)
     assert_one_line_error(run_cli("simulate", "--out", tmp_path / "r.npz", "--quiet"), "internal error", code=70)
 
 

@@ -162,7 +162,7 @@ def test_summary_json_sections_are_the_typed_sections(default_report):
 
 
 def test_the_answer_comes_before_the_figures_and_no_figures_leaves_them_out(tmp_path, default_report):
-    from squeaklab.report.run_report import analyze_source
+    from squeaklab.commands.analyze import analyze_source
 
     _, run_path = default_report
     seen = {}

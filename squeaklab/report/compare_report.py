@@ -6,10 +6,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.compare import RANGE_HZ, F0Set, check_window, compare, f0_of_recording, f0_of_run
+from ..analysis.compare import RANGE_HZ, F0Set, compare
 from ..analysis.literature import MEASURED_SQUEAKS
 from ..base import files
-from ..base.errors import SqueaklabError, name
 from .document import si, si_range
 from .style import colormap, log_axis, write_png
 from .style import figure as figure_
@@ -155,27 +154,3 @@ def write_comparison(sets: list[F0Set], out: Path, overwrite: bool = False) -> P
         (folder / "compare.md").write_text("\n".join(md) + "\n")
 
     return files.write_folder(out, fill, overwrite=overwrite)
-
-
-def compare_files(run_paths: list, recording_paths: list, out, *, channel: int | None = None,
-                  start_s: float | None = None, end_s: float | None = None,
-                  overwrite: bool = False) -> tuple[Path, list[str]]:
-    """Load the runs and recordings, compare them and write the folder ``out``; returns
-    (folder, the comparison in sentences)."""
-    from ..sound.recordings import read_recording
-    from ..simulation.result import load_result
-
-    if not run_paths and not recording_paths:
-        raise SqueaklabError(f"compare: give at least one run ({name('run_paths')}) or recording "
-                             f"({name('recording_paths')})")
-    check_window(start_s, end_s)
-    for param, paths, what in (("run_paths", run_paths, "a result file"),
-                               ("recording_paths", recording_paths, "an audio file")):
-        for path in paths:                   # all of them before the first is loaded
-            files.check_input(path, param, what)
-    files.check_output(out, overwrite=overwrite, folder=True, inputs=[*run_paths, *recording_paths])
-    sets = [f0_of_run(load_result(p), Path(p).stem) for p in run_paths]
-    sets += [f0_of_recording(read_recording(p, channel), Path(p).name, start_s, end_s)
-             for p in recording_paths]
-    path = write_comparison(sets, out, overwrite)
-    return path, sentences(compare(sets))

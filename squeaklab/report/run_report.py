@@ -1,4 +1,4 @@
-"""``squeaklab analyze``: a report folder (report.html, report.md, figures/, summary.json).
+"""The report folder of ``squeaklab analyze`` (report.html, report.md, figures/, summary.json).
 
 The report is one ``document.Document``, rendered to Markdown and to self-contained HTML;
 summary.json holds every number in SI units. The squeak answer comes first: does it
@@ -19,7 +19,6 @@ from ..inputs.bodies import stem_label
 from ..inputs.parameters import contact_label, friction_label
 from .document import (Bullets, Document, Figure, Paragraph, Section, Table, count, number, percent,
                        si, si_range, to_html, to_markdown, yes_no)
-from ..base.errors import SqueaklabError, name
 
 # --- the squeak section, shared by runs and recordings -----------------------------------------
 
@@ -316,38 +315,22 @@ def _write_report(out: Path, document: Document, figures: list[tuple[str, str]],
     return files.write_folder(out, fill, overwrite=overwrite)
 
 
-def analyze_run_report(run, out, at_s: list[float] | None = None, overwrite: bool = False,
-                       source: str = "", progress=None, body: str = "head",
-                       options: ReportOptions = ReportOptions()) -> Path:
-    """Analyze a Result (the vibration of ``body``: 'head', or 'stem' with a compliant stem)
-    and write its report folder ``out`` (``options``: ``ReportOptions``)."""
-    from ..analysis.run_analysis import analyze_run
-
-    files.check_output(out, overwrite=overwrite, folder=True)
-    a = analyze_run(run, at_s, body=body, progress=None if progress is None else
-                    (lambda done, total, stage: progress(done, 2 * total, stage)))
+def write_run_report(a, out: Path, source: str = "", overwrite: bool = False, progress=None,
+                     options: ReportOptions = ReportOptions()) -> Path:
+    """The report folder ``out`` of a run's analysis ``a`` (``RunAnalysis``)."""
     from .run_figures import FIGURES_BY_KEY, RUN_FIGURES
 
     figures = [f for f in RUN_FIGURES if f.applies(a)]
     return _write_report(Path(out), run_document(a, source), [(f.key, f.caption) for f in figures],
-                         lambda key: FIGURES_BY_KEY[key].draw(a), a.summary(), overwrite,
-                         None if progress is None else
-                         (lambda done, total, stage: progress(total + done, 2 * total, stage)),
+                         lambda key: FIGURES_BY_KEY[key].draw(a), a.summary(), overwrite, progress,
                          {f.key: f.cost_s for f in figures}, options)
 
 
-# --- recordings --------------------------------------------------------------------------------
-
-def analyze_audio_report(recording, out, at_s: list[float] | None = None, overwrite: bool = False,
-                         progress=None, voicing_db: float | None = None,
-                         options: ReportOptions = ReportOptions()) -> Path:
-    """Analyze a recorded squeak (``analysis.recording.analyze_recording``) and write its report
-    folder ``out``."""
-    from ..analysis.recording import analyze_recording
+def write_recording_report(a, out: Path, overwrite: bool = False, progress=None,
+                           options: ReportOptions = ReportOptions()) -> Path:
+    """The report folder ``out`` of a recording's analysis ``a`` (``RecordingAnalysis``)."""
     from .run_figures import spectrogram_f0, squeak_figure
 
-    files.check_output(out, overwrite=overwrite, folder=True)
-    a = analyze_recording(recording, at_s, voicing_db)
     info, sq = a.recording, a.squeak
     clip = f"{percent(info.clipped_fraction)} of the samples clipped" if info.clipped_fraction else "no clipping"
     squeak = squeak_section(sq.summary, float(sq.track.voiced.mean()), "the frame's RMS level is ≥ −60 dBFS")
@@ -369,26 +352,7 @@ def analyze_audio_report(recording, out, at_s: list[float] | None = None, overwr
                          a.summary(), overwrite, progress, options=options)
 
 
-# --- dispatch ---------------------------------------------------------------------------------
-
-def source_kind(source: str | Path) -> str:
-    """'result' or 'audio', or a one-line error for anything else."""
-    source = Path(source)
-    if not source.is_file():
-        raise SqueaklabError(f"{str(source)!r}: no such file")
-    with source.open("rb") as fh:
-        head = fh.read(4)
-    if not head:
-        raise SqueaklabError(f"{str(source)!r}: is empty")
-    if head.startswith(b"PK") or source.suffix == ".npz":
-        return "result"
-    from ..sound.recordings import is_audio
-
-    if is_audio(source):
-        return "audio"
-    raise SqueaklabError(f"{str(source)!r}: neither a squeaklab result (.npz) nor an audio file "
-                         "(WAV, FLAC, OGG)")
-
+# --- the answer line ---------------------------------------------------------------------------------
 
 def summary_line(summary: dict) -> str:
     """One line for the terminal: the verdict and the pitch per phase."""
@@ -411,40 +375,3 @@ def summary_line(summary: dict) -> str:
     return "; ".join(parts)
 
 
-def analyze_source(source: str | Path, out: str | Path | None = None, *, at_s=None,
-                   channel: int | None = None, overwrite: bool = False, progress=None,
-                   voicing_db: float | None = None, body: str = "head", figures: bool = True,
-                   on_answer: Callable[[Path, str], None] | None = None):
-    """Report on a result file or a recording; returns (report folder, one-line summary).
-    The folder defaults to ``<source>-report`` beside the source. ``voicing_db`` (recordings
-    only) is how far a frame's strongest harmonic must stand above its local floor; ``body``
-    (results only) which body's vibration is analyzed; ``figures`` False leaves the figures out;
-    ``on_answer(folder, line)`` is called with the folder the report will be and the one-line
-    summary as soon as summary.json and report.md are written, before the figures are drawn."""
-    source = Path(source)
-    suffix = "" if body == "head" else f"-{body}"          # a stem's report beside the head's, not over it
-    out = Path(files.require_name(out)) if out is not None else source.with_name(f"{source.stem}{suffix}-report")
-    kind = source_kind(source)
-    if body != "head" and kind != "result":
-        raise SqueaklabError(f"{name('body')} = {body!r}: applies to simulation results; a recording is one signal")
-    if voicing_db is not None and kind == "result":
-        raise SqueaklabError(f"{name('voicing_db')}: applies to recordings; a run is judged at 20 dB (a "
-                             "simulation has no noise floor to set it against)")
-    files.check_output(out, overwrite=overwrite, folder=True, inputs=[source])
-
-    def answer_of(summary: dict) -> str:
-        line = summary_line(summary)
-        return f"{body} vibration: {line}" if body != "head" else line
-
-    options = ReportOptions(figures, None if on_answer is None else (lambda summary: on_answer(out,
-                                                                                               answer_of(summary))))
-    if kind == "result":
-        from ..simulation.result import load_result
-
-        path = analyze_run_report(load_result(source), out, at_s, overwrite, str(source), progress, body, options)
-    else:
-        from ..sound.recordings import read_recording
-
-        path = analyze_audio_report(read_recording(source, channel), out, at_s, overwrite, progress, voicing_db,
-                                    options)
-    return path, answer_of(json.loads((path / "summary.json").read_text()))

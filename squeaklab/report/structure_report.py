@@ -11,9 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from ..base import files
-from ..base.errors import SqueaklabError
-from ..inputs.setup import prepare
-from ..inputs.structure import FreeModes, Reduction, free_modes, write_structure
+from ..inputs.structure import FreeModes, Reduction, write_structure
 from .style import subplots, write_png
 
 SHAPES_SHOWN = 6                 # elastic modes in the figure
@@ -134,47 +132,31 @@ def _dof_figure(setup, modes: FreeModes, elastic: np.ndarray):
     return fig
 
 
-STRUCTURE_STAGES = ("structure", "free modes", "files")
-
-
-def structure_report(source=None, *, overrides=None, out, overwrite: bool = False, progress=None):
-    """``squeaklab structure``: ``out/`` with structure_modes.csv (the free modes with the head
-    on, their frequencies and effective masses at the head per axis; rigid-body modes marked),
-    structure_modes.png (their shapes), structure.npz (the assembled matrices, ``stem.model =
-    "matrices"`` format) and structure.json; ``progress(done, total, stage)`` after each stage.
-    Returns (folder, summary lines)."""
-    def stage(done: int) -> None:
-        if progress is not None:
-            progress(done, len(STRUCTURE_STAGES), STRUCTURE_STAGES[min(done, len(STRUCTURE_STAGES) - 1)])
-
-    stage(0)
-    setup = prepare(source, overrides)
-    if setup.body.kind != "structure":
-        raise SqueaklabError(f"stem.model = {setup.config.stem.model!r}: squeaklab structure describes a "
-                             f"structure (stem.model = beam or matrices)")
-    files.check_output(out, overwrite=overwrite, folder=True,
-                       inputs=[p for p in (source if isinstance(source, (str, Path)) else None,) if p is not None])
-    reduction = setup.reduction
-    stage(1)
-    modes = free_modes(reduction.model, reduction.head_mass_kg)
+def write_structure_folder(out, setup, modes: FreeModes, overwrite: bool = False) -> tuple[Path, dict]:
+    """``out/`` with structure_modes.csv (the free modes with the head on, their frequencies and
+    effective masses at the head per axis; rigid-body modes marked), structure_modes.png (their
+    shapes), structure.npz (the assembled matrices, ``stem.model = "matrices"`` format) and
+    structure.json; returns (folder, structure.json's content)."""
     summary = _summary(setup, modes)
-    stage(2)
 
     def fill(folder):
         (folder / "structure_modes.csv").write_text(modes_csv(modes))
         (folder / "structure.json").write_text(files.to_json(summary))
-        write_structure(reduction.model, folder / "structure.npz")
+        write_structure(setup.reduction.model, folder / "structure.npz")
         write_png(lambda: shapes_figure(setup, modes), folder / "structure_modes.png")
 
-    path = files.write_folder(out, fill, overwrite=overwrite)
-    stage(len(STRUCTURE_STAGES))
+    return files.write_folder(out, fill, overwrite=overwrite), summary
+
+
+def structure_lines(setup, modes: FreeModes, summary: dict) -> list[str]:
+    """The structure and its reduction in two lines, for the terminal."""
+    reduction = setup.reduction
     elastic = modes.frequency_Hz[~modes.rigid]
     first = ", ".join(f"{f:.0f}" for f in elastic[:4])
-    lines = [f"{summary['stem']}: {reduction.model.size} degrees of freedom, "
-             + (f"{summary['total_mass_kg']:.3g} kg with the {reduction.head_mass_kg * 1e3:.0f} g head, "
-                if summary["total_mass_kg"] is not None else "")
-             + f"{summary['rigid_body_modes']} rigid-body modes; first free modes {first} Hz",
-             f"with the head held: {reduction.modes} modes up to {setup.config.stem.mode_cutoff_Hz:g} Hz kept "
-             f"({reduction.dropped_modes} above it left to the static response), lowest "
-             + ", ".join(f"{f:.0f}" for f in reduction.mode_frequencies_Hz[:3]) + " Hz"]
-    return path, lines
+    return [f"{summary['stem']}: {reduction.model.size} degrees of freedom, "
+            + (f"{summary['total_mass_kg']:.3g} kg with the {reduction.head_mass_kg * 1e3:.0f} g head, "
+               if summary["total_mass_kg"] is not None else "")
+            + f"{summary['rigid_body_modes']} rigid-body modes; first free modes {first} Hz",
+            f"with the head held: {reduction.modes} modes up to {setup.config.stem.mode_cutoff_Hz:g} Hz kept "
+            f"({reduction.dropped_modes} above it left to the static response), lowest "
+            + ", ".join(f"{f:.0f}" for f in reduction.mode_frequencies_Hz[:3]) + " Hz"]

@@ -263,21 +263,6 @@ def write_listening(run, source: str | Path, out: str | Path | None = None, *, a
     return listening, wav_path, sidecar
 
 
-def listen_to_file(source: str | Path, out: str | Path | None = None, progress=None, **options):
-    """``squeaklab listen``: ``write_listening`` of the result file ``source`` (``options`` as
-    there; ``progress(done, total, stage)`` once the run is read and once written). Returns
-    (Listening, wav path, sidecar path)."""
-    from ..simulation.result import load_result
-
-    run = load_result(source)
-    if progress is not None:
-        progress(1, 2, "run read; the listening signal")
-    written = write_listening(run, source, out, **options)
-    if progress is not None:
-        progress(2, 2, "written")
-    return written
-
-
 def read_back_m_s2(wav_path: str | Path) -> tuple[np.ndarray, int]:
     """A listening WAV back in m/s², through its sidecar's gain."""
     import soundfile

@@ -29,7 +29,7 @@ from ..base.errors import ParameterError, SqueaklabError
 from ..base.search import FOUND, Bisection
 from ..inputs.parameters import ONSET_STATUS, dynamic_to_static_ratio, friction_search_key, friction_values
 from .executors import open_executor
-from .spec import Case, SweepSpec, build_spec
+from .spec import Case, SweepSpec
 from .store import SweepStore
 from .worker import run_case, running_fraction
 
@@ -347,18 +347,3 @@ def run_sweep(spec: SweepSpec, out, *, executor: str = "process", workers: int |
     drawn = write_figures(store.folder, spec, rows, critical_rows)
     return SweepOutcome(store.folder, cases, rows, computed, len(cases) - computed, run_info, critical_rows,
                         probes, list(spec.keys), drawn)
-
-
-def sweep_from_options(source=None, overrides=None, params=None, spec=None, out=None, *, yes: bool = False,
-                       critical_friction: bool = False, friction_range: str = "0.02:0.6",
-                       tolerance: float = DEFAULT_FRICTION_TOLERANCE, critical_method: str = "linear",
-                       executor: str = "process", workers: int | None = None, scheduler: str | None = None,
-                       keep_runs: bool = False, progress=None) -> SweepOutcome:
-    """``squeaklab sweep``: ``build_spec`` of the config ``source`` with ``overrides``, the
-    ``params`` axes and the ``spec`` file, then ``run_sweep`` into ``out``; with
-    ``critical_friction``, the search of ``CriticalSearch.parse(friction_range, tolerance,
-    critical_method)`` (checked even without it, so a typo is never silently ignored)."""
-    sweep = build_spec(source, overrides, params, spec, yes=yes)
-    search = CriticalSearch.parse(friction_range, tolerance, critical_method)
-    return run_sweep(sweep, out, executor=executor, workers=workers, scheduler=scheduler, keep_runs=keep_runs,
-                     critical=search if critical_friction else None, progress=progress)
