@@ -54,20 +54,25 @@ def load_trees(base: Path, scratch: Path, this: Path = HERE) -> dict:
     return {"base": importlib.import_module("squeaklab_base"), "this": importlib.import_module("squeaklab")}
 
 
-PROCESS_RUN = ("import json, sys; sys.path.insert(0, sys.argv[1]); import squeaklab; "
+# the run's CPU time as well as its wall time: on a shared virtual machine the wall time of the
+# same run varies by 50 % from minute to minute, its CPU time by a few per cent
+PROCESS_RUN = ("import json, resource, sys; sys.path.insert(0, sys.argv[1]); import squeaklab; "
+               "cpu = resource.getrusage(resource.RUSAGE_SELF).ru_utime; "
                "run = squeaklab.simulate(overrides=json.loads(sys.argv[2])); "
-               "print(json.dumps([run.metadata['wall_time_s'], run.metadata['accepted_steps']]))")
+               "cpu = resource.getrusage(resource.RUSAGE_SELF).ru_utime - cpu; "
+               "print(json.dumps([run.metadata['wall_time_s'], cpu, run.metadata['accepted_steps']]))")
 
 
-def process_run(tree: Path, overrides: list[str], cache: Path) -> tuple[float, float, int]:
-    """(process wall s, integration wall s, accepted steps) of one fresh process of ``tree``."""
+def process_run(tree: Path, overrides: list[str], cache: Path) -> tuple[float, float, float, int]:
+    """(process wall s, integration wall s, simulate's CPU s, accepted steps) of one fresh process of
+    ``tree``."""
     env = dict(os.environ, NUMBA_CACHE_DIR=str(cache))
     start = time.perf_counter()
     done = subprocess.run([sys.executable, "-c", PROCESS_RUN, str(tree), json.dumps(overrides)], env=env,
                           capture_output=True, text=True, check=True)
     whole = time.perf_counter() - start
-    integration, steps = json.loads(done.stdout.strip().splitlines()[-1])
-    return whole, integration, steps
+    integration, cpu, steps = json.loads(done.stdout.strip().splitlines()[-1])
+    return whole, integration, cpu, steps
 
 
 def compare_processes(trees: dict[str, Path], cases: dict, rounds: int) -> None:
@@ -84,13 +89,14 @@ def compare_processes(trees: dict[str, Path], cases: dict, rounds: int) -> None:
                 for name in order:
                     found[(case, name)].append(process_run(trees[name], overrides, caches[name]))
     print(f"{'case':22s} {'process base':>12s} {'this':>8s} {'ratio':>6s}   {'integration base':>16s} {'this':>8s} "
-          f"{'ratio':>6s}  steps   (fastest of {rounds} rounds of whole processes in alternation)")
+          f"{'ratio':>6s}   {'simulate CPU base':>17s} {'this':>8s} {'ratio':>6s}  steps   "
+          f"(fastest of {rounds} rounds of whole processes in alternation)")
     for case in cases:
         base, this = found[(case, "base")], found[(case, "this")]
-        pb, pt = min(r[0] for r in base), min(r[0] for r in this)
-        ib, it = min(r[1] for r in base), min(r[1] for r in this)
-        same = "same" if base[0][2] == this[0][2] else f"{base[0][2]:,} against {this[0][2]:,}"
-        print(f"{case:22s} {pb:11.3f}s {pt:7.3f}s {pt / pb:6.3f}   {ib:15.3f}s {it:7.3f}s {it / ib:6.3f}  {same}")
+        best = [(min(r[k] for r in base), min(r[k] for r in this)) for k in range(3)]
+        same = "same" if base[0][3] == this[0][3] else f"{base[0][3]:,} against {this[0][3]:,}"
+        columns = "   ".join(f"{b:{w}.3f}s {t:7.3f}s {t / b:6.3f}" for (b, t), w in zip(best, (11, 15, 16)))
+        print(f"{case:22s} {columns}  {same}")
 
 
 def main() -> None:

@@ -89,28 +89,30 @@ def step_accepted(method, work, step, h, carried, problem, counters):
 # --- step control --------------------------------------------------------------------------------
 
 @inline_kernel
-def _scaled_square(i, y, y_new, err, settings, n):
-    """(err_i / (atol + rtol max(|y_i|, |y_new_i|)))^2, with the position or velocity atol by
-    the kind of entry i."""
-    atol = settings[L.SET_ATOL_POSITION] if is_position(i, n) else settings[L.SET_ATOL_VELOCITY]
-    q = err[i] / (atol + settings[L.SET_RTOL] * max(abs(y[i]), abs(y_new[i])))
+def _scaled_square(e, y_i, y_new_i, atol, rtol):
+    """(e / (atol + rtol max(|y_i|, |y_new_i|)))^2."""
+    q = e / (atol + rtol * max(abs(y_i), abs(y_new_i)))
     return q * q
 
 
 @inline_kernel
 def error_norm(y, y_new, err, settings):
-    """RMS of the error scaled by atol + rtol |y| over every entry of y: the head's first, then
-    a body's entries joining its mean square (the head's sum is rounded through its RMS)."""
+    """RMS of the error scaled by atol + rtol |y| over every entry of y, with the position or the
+    velocity atol by the entry's kind: the head's first, then a body's entries joining its mean
+    square (the head's sum is rounded through its RMS)."""
     n = y.shape[0]
+    rtol, atol_x, atol_v = settings[L.SET_RTOL], settings[L.SET_ATOL_POSITION], settings[L.SET_ATOL_VELOCITY]
     total = 0.0
     for i in range(L.N_Y_HEAD):
-        total += _scaled_square(i, y, y_new, err, settings, n)
+        atol = atol_x if i < L.N_HEAD_COORDINATES else atol_v
+        total += _scaled_square(err[i], y[i], y_new[i], atol, rtol)
     norm = math.sqrt(total / L.N_Y_HEAD)
     if n == L.N_Y_HEAD:
         return norm
     total = L.N_Y_HEAD * norm * norm
     for i in range(L.N_Y_HEAD, n):
-        total += _scaled_square(i, y, y_new, err, settings, n)
+        atol = atol_x if is_position(i, n) else atol_v
+        total += _scaled_square(err[i], y[i], y_new[i], atol, rtol)
     return math.sqrt(total / n)
 
 
@@ -194,10 +196,14 @@ def combine_stages(y, k, weights, scale, y_new, err):
     """y_new = y + scale sum_s b_s k_s and err = scale sum_s e_s k_s over every stage of ``k``
     (``weights``: the rows b, then e; ``scale``: h where the stages are slopes, 1 where they are
     increments)."""
-    stages = k.shape[0]
     for i in range(y.shape[0]):
-        y_new[i] = y[i] + scale * stage_sum(weights, 0, k, stages, i)
-        err[i] = scale * stage_sum(weights, 1, k, stages, i)
+        acc = 0.0
+        e = 0.0
+        for s in range(k.shape[0]):      # both sums in one pass over the stages
+            acc += weights[0, s] * k[s, i]
+            e += weights[1, s] * k[s, i]
+        y_new[i] = y[i] + scale * acc
+        err[i] = scale * e
 
 
 # --- dense output and samples ---------------------------------------------------------------
