@@ -417,7 +417,7 @@ def main(argv: list[str] | None = None) -> int:
     from squeaklab.base.errors import Interrupted, SqueaklabError
 
     arguments = list(sys.argv[1:] if argv is None else argv)
-    written_before = len(files.committed_since(0))
+    written_before = files.committed_count()
     previous = {s: signal.signal(s, _interrupt) for s in SIGNAL_EXIT}
     warned = _one_line_warnings()
     try:

@@ -294,9 +294,13 @@ def write_files(items: list[tuple[Path, Callable[[BinaryIO], None]]], *,
     return targets
 
 
+def committed_count() -> int:
+    """How many outputs this process has committed so far."""
+    return len(_COMMITTED)
+
+
 def committed_since(count: int) -> list[Path]:
-    """The outputs this process committed after the first ``count`` (``len(committed_since(0))``
-    is how many so far)."""
+    """The outputs this process committed after the first ``count`` (``committed_count()``)."""
     return list(_COMMITTED[count:])
 
 

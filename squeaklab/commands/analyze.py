@@ -2,7 +2,6 @@
 ``report.run_report`` writes of it."""
 from __future__ import annotations
 
-import json
 from collections.abc import Callable
 from pathlib import Path
 
@@ -77,12 +76,15 @@ def analyze_source(source: str | Path, out: str | Path | None = None, *, at_s=No
                              "simulation has no noise floor to set it against)")
     files.check_output(out, overwrite=overwrite, folder=True, inputs=[source])
 
-    def answer_of(summary: dict) -> str:
-        line = summary_line(summary)
-        return f"{body} vibration: {line}" if body != "head" else line
+    answer = []                          # the line, made once from the summary as it is written
 
-    options = ReportOptions(figures, None if on_answer is None else (lambda summary: on_answer(out,
-                                                                                               answer_of(summary))))
+    def answered(summary: dict) -> None:
+        line = summary_line(summary)
+        answer.append(f"{body} vibration: {line}" if body != "head" else line)
+        if on_answer is not None:
+            on_answer(out, answer[0])
+
+    options = ReportOptions(figures, answered)
     if kind == "result":
         from ..simulation.result import load_result
 
@@ -92,4 +94,4 @@ def analyze_source(source: str | Path, out: str | Path | None = None, *, at_s=No
 
         path = analyze_audio_report(read_recording(source, channel), out, at_s, overwrite, progress, voicing_db,
                                     options)
-    return path, answer_of(json.loads((path / "summary.json").read_text()))
+    return path, answer[0]

@@ -196,14 +196,10 @@ def combine_stages(y, k, weights, scale, y_new, err):
     """y_new = y + scale sum_s b_s k_s and err = scale sum_s e_s k_s over every stage of ``k``
     (``weights``: the rows b, then e; ``scale``: h where the stages are slopes, 1 where they are
     increments)."""
+    stages = k.shape[0]
     for i in range(y.shape[0]):
-        acc = 0.0
-        e = 0.0
-        for s in range(k.shape[0]):      # both sums in one pass over the stages
-            acc += weights[0, s] * k[s, i]
-            e += weights[1, s] * k[s, i]
-        y_new[i] = y[i] + scale * acc
-        err[i] = scale * e
+        y_new[i] = y[i] + scale * stage_sum(weights, 0, k, stages, i)
+        err[i] = scale * stage_sum(weights, 1, k, stages, i)
 
 
 # --- dense output and samples ---------------------------------------------------------------

@@ -19,6 +19,7 @@ import math
 
 from . import layout as L
 from . import structure
+from .contact import head_distance
 from .jit import body_operation, for_body, inline_kernel, kernel
 from .model import damping_coefficient, dissipation, friction_coefficient, friction_slope
 from .statemap import position_entry, velocity_entry
@@ -212,7 +213,7 @@ def _add_contact_jacobian(y, omega, level, carried, model, jac, divisor):
     loops only: the integrator calls this every step, so it allocates nothing (3x3 blocks are
     computed entry by entry)."""
     p, vel = L.Y_HEAD_POSITION, L.Y_HEAD_VELOCITY
-    r = math.sqrt(y[p] * y[p] + y[p + 1] * y[p + 1] + y[p + 2] * y[p + 2])
+    r = head_distance(y)
     delta = r - model[L.CLEARANCE_M]
     if r == 0.0 or delta <= 0.0:
         return

@@ -13,6 +13,7 @@ from . import layout as L
 from . import structure
 from .jit import allocating_kernel, body_operation, for_body, inline_kernel, kernel
 from .forcing import eval_forcing_and_level, eval_forcing_rate
+from .contact import head_distance
 from .statemap import position_entry, velocity_entry
 
 
@@ -337,7 +338,7 @@ def evaluate_model(t, y, carried, model, body, table, knots_per_s, ev):
     p, v = L.Y_HEAD_POSITION, L.Y_HEAD_VELOCITY
     px, py, pz = y[p], y[p + 1], y[p + 2]
     vx, vy, vz = y[v], y[v + 1], y[v + 2]
-    r = math.sqrt(px * px + py * py + pz * pz)
+    r = head_distance(y)
     if r > 0.0:
         inv_r = 1.0 / r
         nx, ny, nz = px * inv_r, py * inv_r, pz * inv_r

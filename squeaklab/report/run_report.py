@@ -6,7 +6,6 @@ squeak, at what pitch, in stance and in swing.
 """
 from __future__ import annotations
 
-import json
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -306,7 +305,7 @@ def _write_report(out: Path, document: Document, figures: list[tuple[str, str]],
         (folder / "summary.json").write_text(text)
         (folder / "report.md").write_text(to_markdown(doc))
         if options.on_answer is not None:
-            options.on_answer(json.loads(text))
+            options.on_answer(files.json_ready(summary))
         if keys:
             (folder / "figures").mkdir()
             render_figures(keys, make_figure, folder, progress)
