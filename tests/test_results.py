@@ -16,7 +16,7 @@ def test_round_trip_keeps_every_array_and_the_metadata(tmp_path, short_run):
     path = short_run.save(tmp_path / "r.npz")
     back = squeaklab.load_result(path)
     assert set(back.arrays) == set(short_run.arrays) == {s.name for s in RESULT_ARRAYS
-                                                         if not (s.body_array or s.film_array)}
+                                                         if not (s.body_array or s.film_array or s.edge_array)}
     for name in short_run.arrays:
         assert np.array_equal(getattr(back, name), short_run.arrays[name]), name
     assert back.metadata == short_run.metadata | {}      # JSON-clean

@@ -1,10 +1,10 @@
 """Moments, contact stress, edge loading and wear over the gait (the paper's Fig. 11)."""
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
+from ..inputs.rim import cup_pole
 from .paths import unit
 
 
@@ -16,27 +16,20 @@ def sliding_envelope(signal, fs: float, window_s: float = 0.005) -> tuple[np.nda
     return running_min_max(signal, max(1, int(round(window_s * fs))))
 
 
-def cup_pole(inclination_deg: float, anteversion_deg: float) -> np.ndarray:
-    """Unit vector from the cup center to its pole (into the dome), pelvis frame.
-
-    Radiographic angles (Murray 1993): the cup's opening axis, pointing out of the cup,
-    makes ``anteversion`` with the coronal plane, and its coronal projection makes
-    ``inclination`` with the body's long axis. The pole is its opposite.
-    """
-    ri, ra = math.radians(inclination_deg), math.radians(anteversion_deg)
-    opening = np.array([-math.cos(ra) * math.sin(ri), math.sin(ra), -math.cos(ra) * math.cos(ri)])
-    return -opening
-
-
 def edge_margin_deg(contact_normal, contact_radius_m, cup_radius_m: float,
-                    inclination_deg: float, anteversion_deg: float, coverage_deg: float) -> np.ndarray:
+                    inclination_deg: float, anteversion_deg: float, coverage_deg: float,
+                    position_m=None, head_radius_m: float = 0.0) -> np.ndarray:
     """Angle from the contact patch's outer edge to the liner rim, deg (N,).
 
-    Half the coverage angle minus (angle of n from the pole + patch half-angle a/R_c):
-    at or below 0 the Hertz patch reaches the rim and the joint is edge loading.
+    Half the coverage angle minus (angle of the contact point from the pole + patch half-angle
+    a/R_c): at or below 0 the seat's Hertz patch reaches the rim and the joint is edge loading.
+    The contact point is p + R_b n (``position_m``, ``head_radius_m``; without them, the direction of
+    n, which is the same on the seat); on the edge it lies past the cap, so the margin is negative.
     """
     pole = cup_pole(inclination_deg, anteversion_deg)
-    n = unit(contact_normal)
+    point = np.asarray(contact_normal, dtype=float) if position_m is None else \
+        np.asarray(position_m) + head_radius_m * np.asarray(contact_normal)
+    n = unit(point)
     from_pole = np.degrees(np.arccos(np.clip(n @ pole, -1.0, 1.0)))
     patch = np.degrees(np.asarray(contact_radius_m) / cup_radius_m)
     margin = 0.5 * coverage_deg - (from_pole + patch)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..base.errors import SqueaklabError, name
-from ..base.intervals import intervals_where
+from ..base.intervals import intervals_where, overlap_s
 from ..inputs.gait import femur_rotation
 from ..inputs.bodies import stem_label
 from . import loads, paths
@@ -70,11 +70,17 @@ class DesignMetrics(Record):
     margin, the relative sliding distance and Archard wear index scaled to one cycle, the largest
     friction ratio |F_f|/F_n and friction moment |R_b n x F_f| (``lubrication.friction_numbers``),
     and with the lubricated law the film: smallest and median film ratio and the share of the
-    time in boundary lubrication (NaN with the other laws)."""
+    time in boundary lubrication (NaN with the other laws). Edge contact: the time per cycle the
+    liner's edge carries part of the contact, and the edge patch's largest Hertz pressure (0 when
+    the contact never reaches it), and how long of that the run squeaks (NaN without its squeak
+    summary)."""
     max_penetration_m: float
     peak_pressure_Pa: float
     max_moment_Nm: float
     min_edge_margin_deg: float
+    edge_contact_s: float
+    max_edge_pressure_Pa: float
+    squeak_in_edge_contact_s: float
     sliding_distance_m: float
     wear_J_per_cycle: float
     friction_max: float
@@ -141,9 +147,17 @@ class ContactStress(Record):
 
 @dataclass(frozen=True)
 class EdgeLoading(Record):
+    """Where the contact meets the liner's rim, over the settled contact: the smallest margin from
+    the seat's patch to the cap's edge (``intervals_s``: where it is <= 0); the time per cycle the
+    edge itself carries part of the contact (``edge_intervals_s``), its patch's largest Hertz
+    pressure, and how long of that the run squeaks."""
     min_margin_deg: float
     intervals_s: tuple
     edge_loaded: bool
+    edge_contact_s: float
+    edge_intervals_s: tuple
+    max_edge_pressure_Pa: float
+    squeak_in_edge_contact_s: float
 
 
 @dataclass(frozen=True)
@@ -233,15 +247,35 @@ def settled_series(run, vibration: Vibration) -> SettledSeries:
     settled_s = float(t[-1] - t[0])
     imp = cfg.implant
     margin = loads.edge_margin_deg(run.contact_normal[s:], run.contact_radius_m[s:], run.derived.cup_radius_m,
-                                   imp.cup_inclination_deg, imp.cup_anteversion_deg, imp.cup_coverage_deg)
+                                   imp.cup_inclination_deg, imp.cup_anteversion_deg, imp.cup_coverage_deg,
+                                   run.position_m[s:], imp.head_radius_m)
     return SettledSeries(margin, paths.sliding_distance(t, run.sliding_velocity_m_s[s:]),
                          cfg.gait.period_s / settled_s if settled_s > 0 else math.nan)
 
 
+def edge_share(run) -> np.ndarray:
+    """The share of F_n the liner's edge carries, per sample (zeros when the run never reached it)."""
+    return run.arrays.get("edge_force_share", np.zeros(run.time_s.shape))
+
+
+def edge_intervals(run, start_index: int = 0) -> list[tuple[float, float]]:
+    """The intervals, s, in which the edge carries part of the contact, from ``start_index`` on."""
+    return intervals_where(run.time_s[start_index:], edge_share(run)[start_index:] > 0.0)
+
+
+def squeak_in_edge_contact_s(run, vibration: Vibration, summary) -> float:
+    """How long per cycle the run squeaks (``summary``: its ``SqueakSummary``) while the edge carries
+    part of the contact, over the settled contact."""
+    s = vibration.start_index
+    settled = float(run.time_s[-1] - run.time_s[s])
+    per_cycle = run.config.gait.period_s / settled if settled > 0 else math.nan
+    return overlap_s(summary.intervals_s, edge_intervals(run, s)) * per_cycle
+
+
 def design_metrics(run, vibration: Vibration, series: SettledSeries | None = None,
-                   film: Lubrication | None = None) -> DesignMetrics:
+                   film: Lubrication | None = None, squeak_summary=None) -> DesignMetrics:
     """The ``DesignMetrics`` of a run (see there); ``film``: its ``lubrication_of_run``, when the
-    caller has it."""
+    caller has it; ``squeak_summary``: its ``SqueakSummary``, for the squeak in edge contact."""
     series = series if series is not None else settled_series(run, vibration)
     s = vibration.start_index
     margin = series.edge_margin_deg
@@ -251,6 +285,11 @@ def design_metrics(run, vibration: Vibration, series: SettledSeries | None = Non
         peak_pressure_Pa=float(run.contact_pressure_Pa[s:].max()),
         max_moment_Nm=float(np.linalg.norm(run.moment_Nm[s:], axis=1).max()),
         min_edge_margin_deg=float(np.nanmin(margin)) if np.any(np.isfinite(margin)) else math.nan,
+        edge_contact_s=float(np.count_nonzero(edge_share(run)[s:] > 0.0)) / run.metadata["sample_rate_Hz"]
+        * series.per_cycle,
+        max_edge_pressure_Pa=float(run.edge_pressure_Pa[s:].max()) if "edge_pressure_Pa" in run.arrays else 0.0,
+        squeak_in_edge_contact_s=math.nan if squeak_summary is None else
+        squeak_in_edge_contact_s(run, vibration, squeak_summary),
         sliding_distance_m=float(series.sliding_distance_m[-1]) * series.per_cycle,
         wear_J_per_cycle=loads.archard_sliding_work(run.time_s[s:], run.normal_force_N[s:],
                                                     run.sliding_velocity_m_s[s:]) * series.per_cycle,
@@ -343,7 +382,9 @@ def _loads(run, vib: Vibration, settled: SettledSeries, metrics: DesignMetrics):
                       (moment_hi - moment_lo)[clear:-clear or None].max(axis=0).tolist(), ENVELOPE_WINDOW_S)
     stress = ContactStress(metrics.peak_pressure_Pa, float(run.contact_radius_m[s:].max()),
                            float((pressure_hi - pressure_lo)[clear:-clear or None].max()))
-    edge_loading = EdgeLoading(metrics.min_edge_margin_deg, tuple(edge), bool(edge))
+    edge_loading = EdgeLoading(metrics.min_edge_margin_deg, tuple(edge), bool(edge), metrics.edge_contact_s,
+                               tuple(edge_intervals(run, s)), metrics.max_edge_pressure_Pa,
+                               metrics.squeak_in_edge_contact_s)
     wear_section = Wear(wear, wear_ideal, wear / wear_ideal if wear_ideal > 0 else math.nan,
                         "the settled contact, scaled to one gait cycle")
     series = LoadSeries(margin, (moment_lo, moment_hi), (pressure_lo, pressure_hi))
@@ -433,7 +474,7 @@ def analyze_run(run, at_s: list[float] | None = None, progress=None, vibration: 
     path_numbers, path_series = _paths(run, vib, settled)
     step(5)
     film = lubrication_of_run(run, s)
-    metrics = design_metrics(run, vib, settled, film)
+    metrics = design_metrics(run, vib, settled, film, squeak.summary)
     moments, stress, edge, wear, load_series = _loads(run, vib, settled, metrics)
     position = run.stem_position_m if vib.body == "stem" else run.position_m
     amplitude = VibrationAmplitude(**paths.vibration_amplitude(position[s:], fs))

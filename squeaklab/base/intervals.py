@@ -19,3 +19,12 @@ def intervals_where(time_s, mask) -> list[tuple[float, float]]:
     """(time of the first sample, time of the last sample) of each run where ``mask`` holds."""
     t = np.asarray(time_s)
     return [(float(t[s]), float(t[e - 1])) for s, e, value in runs(mask) if value]
+
+
+def overlap_s(first, second) -> float:
+    """Total time, s, that two lists of (start, end) intervals share."""
+    total = 0.0
+    for a0, a1 in first:
+        for b0, b1 in second:
+            total += max(0.0, min(a1, b1) - max(a0, b0))
+    return total

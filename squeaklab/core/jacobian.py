@@ -19,9 +19,9 @@ import math
 
 from . import layout as L
 from . import structure
-from .contact import head_distance
+from .contact import edge_geometry, edge_point, head_distance, meridian, seat_share, seat_share_slope
 from .jit import body_operation, for_body, inline_kernel, kernel
-from .model import damping_coefficient, dissipation, friction_coefficient, friction_slope
+from .model import damping_coefficient, dissipation, friction_coefficient, friction_slope, rig_force
 from .statemap import position_entry, velocity_entry
 
 EQUILIBRIUM_ITERATIONS = 400
@@ -206,22 +206,99 @@ def _cross_matrix(w, k, m):
     return -w[1] if m == 0 else w[0]
 
 
+@inline_kernel
+def _zone(y, r, model):
+    """The contact's geometry with its derivatives: (delta, n (3), K, rho, kappa, tau (3), dK/dp (3)).
+
+    d delta/dp = n^T in both zones; dn/dp = (P - kappa tau tau^T) / rho with P = I - n n^T: on the
+    seat rho = |p| and kappa = 0; on the edge rho = -|q - p| and kappa tau tau^T the turn of the
+    nearest circle point q with p (tau the circle's tangent, kappa = rho_circle / |p_perp|)."""
+    p = L.Y_HEAD_POSITION
+    pole = L.CUP_POLE
+    along = y[p] * model[pole] + y[p + 1] * model[pole + 1] + y[p + 2] * model[pole + 2]
+    seat_depth = r - model[L.CLEARANCE_M]
+    if along >= r * model[L.SEAT_GUARD_COS] and seat_depth <= model[L.SEAT_GUARD_DEPTH_M]:
+        return (seat_depth, y[p] / r, y[p + 1] / r, y[p + 2] / r, model[L.STIFFNESS_N_M15], r, 0.0,
+                0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    delta, nx, ny, nz, k, _, beta, u, k_edge, k_edge_slope = edge_geometry(y, r, along, model)
+    ax, ay, az = model[pole], model[pole + 1], model[pole + 2]
+    rx, ry, rz, off = meridian(y, r, model)
+    tx, ty, tz = ay * rz - az * ry, az * rx - ax * rz, ax * ry - ay * rx     # tau = a x rho-hat
+    if along >= r * model[L.CAP_EDGE_COS]:
+        nx, ny, nz = y[p] / r, y[p + 1] / r, y[p + 2] / r
+        rho, kappa, dist = r, 0.0, 0.0
+    else:
+        _, _, _, dist, _, _, _, _ = edge_point(y, r, model)
+        rho, kappa = -dist, model[L.RIM_CIRCLE_M] * model[L.CAP_EDGE_SIN] / off
+    if delta <= 0.0 or u >= 1.0:
+        return delta, nx, ny, nz, k, rho, kappa, tx, ty, tz, 0.0, 0.0, 0.0
+    # dK/dp = (K_seat - K_edge) s'(u) du/dp + (1 - s(u)) dK_edge/dbeta dbeta/dp, with
+    # du/dp = -(R_c / a) dtheta/dp - u / (2 delta) n and dtheta/dp = -(a - cos(theta) p-hat) / (r sin(theta))
+    cos_t = min(1.0, max(-1.0, along / r))
+    sin_t = math.sqrt(1.0 - cos_t * cos_t)
+    patch = math.sqrt(model[L.EFFECTIVE_RADIUS_M] * delta)
+    across = (model[L.STIFFNESS_N_M15] - k_edge) * seat_share_slope(u)
+    lean = model[L.CUP_RADIUS_M] / (patch * r * sin_t)
+    half = 0.5 * u / delta
+    dk0 = across * (lean * (ax - cos_t * y[p] / r) - half * nx)
+    dk1 = across * (lean * (ay - cos_t * y[p + 1] / r) - half * ny)
+    dk2 = across * (lean * (az - cos_t * y[p + 2] / r) - half * nz)
+    if dist > 0.0:
+        # dbeta/dp = -t / |q - p|, t = -(sin(beta) e + cos(beta) theta-hat), in the head's meridian
+        ce, se = model[L.CAP_EDGE_COS], model[L.CAP_EDGE_SIN]
+        sb, cb = math.sin(beta), math.cos(beta)
+        turn = (1.0 - seat_share(u)) * k_edge_slope / dist
+        dk0 += turn * (sb * (ce * ax + se * rx) + cb * (ce * rx - se * ax))
+        dk1 += turn * (sb * (ce * ay + se * ry) + cb * (ce * ry - se * ay))
+        dk2 += turn * (sb * (ce * az + se * rz) + cb * (ce * rz - se * az))
+    return delta, nx, ny, nz, k, rho, kappa, tx, ty, tz, dk0, dk1, dk2
+
+
+@inline_kernel
+def _friction_derivatives(vt, model, level):
+    """(u (3), mu, mu/|v_t|, mu') at the sliding velocity ``vt``, u = v_t/|v_t|: what the friction's
+    derivative across and along the sliding direction is made of (at |v_t| = 0 the limit, an
+    isotropic slope mu'(0) of the parabolic rise)."""
+    speed = math.sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2])
+    if speed > 0.0:
+        mu = friction_coefficient(speed, model, level)
+        return vt[0] / speed, vt[1] / speed, vt[2] / speed, mu, mu / speed, friction_slope(speed, model, level)
+    slope = friction_slope(0.0, model, level)
+    return 0.0, 0.0, 0.0, 0.0, slope, slope
+
+
+@inline_kernel
+def _add_rig_jacobian(y, model, jac, divisor):
+    """The rig's spring's derivative, k_s RIG_DIRECTION RIG_DIRECTION^T (its slope), in the head's rows."""
+    p, vel = L.Y_HEAD_POSITION, L.Y_HEAD_VELOCITY
+    _, slope = rig_force(y, model)
+    for i in range(3):
+        for j in range(3):
+            jac[vel + i, p + j] += slope * model[L.RIG_DIRECTION + i] * model[L.RIG_DIRECTION + j] / divisor
+
+
 @kernel
 def _add_contact_jacobian(y, omega, level, carried, model, jac, divisor):
     """Add the contact's derivative (normal force and friction, divided by ``divisor``: the
-    head's mass, or 1 for the force itself) to the head's acceleration rows of ``jac``. Scalar
-    loops only: the integrator calls this every step, so it allocates nothing (3x3 blocks are
-    computed entry by entry)."""
+    head's mass, or 1 for the force itself) and the rig's spring's to the head's acceleration rows
+    of ``jac``. Scalar loops only: the integrator calls this every step, so it allocates nothing
+    (3x3 blocks are computed entry by entry)."""
     p, vel = L.Y_HEAD_POSITION, L.Y_HEAD_VELOCITY
+    if model[L.RIG_ON] != 0.0:
+        _add_rig_jacobian(y, model, jac, divisor)
     r = head_distance(y)
-    delta = r - model[L.CLEARANCE_M]
-    if r == 0.0 or delta <= 0.0:
+    if r == 0.0:
         return
-    n = (y[p] / r, y[p + 1] / r, y[p + 2] / r)
+    delta, n0, n1, n2, k, rho, kappa, t0, t1, t2, dk0, dk1, dk2 = _zone(y, r, model)
+    if delta <= 0.0:
+        return
+    n = (n0, n1, n2)
+    tau = (t0, t1, t2)
+    dk = (dk0, dk1, dk2)
     v = (y[vel], y[vel + 1], y[vel + 2])
     w = (omega[0], omega[1], omega[2])
     s_n = v[0] * n[0] + v[1] * n[1] + v[2] * n[2]
-    k = model[L.STIFFNESS_N_M15]
+    s_tau = kappa * (v[0] * tau[0] + v[1] * tau[1] + v[2] * tau[2])
     damped = 1.0 if model[L.CONTACT_LAW] == L.CONTACT_HERTZ else 1.0 + dissipation(s_n, carried, model)
     fn = k * delta ** 1.5 * damped
     if fn <= 0.0:
@@ -229,30 +306,24 @@ def _add_contact_jacobian(y, omega, level, carried, model, jac, divisor):
     rb = model[L.HEAD_RADIUS_M]
     dfn_ddelta = 1.5 * k * math.sqrt(delta) * damped
     dfn_dsn = damping_coefficient(k * delta ** 1.5, carried, model)
-    # ds_n/dp = (dn/dp)^T v = P v / r, with dn/dp = P / r and P = I - n n^T
-    dsn_dp = ((v[0] - s_n * n[0]) / r, (v[1] - s_n * n[1]) / r, (v[2] - s_n * n[2]) / r)
-    dfn_dp = (dfn_ddelta * n[0] + dfn_dsn * dsn_dp[0], dfn_ddelta * n[1] + dfn_dsn * dsn_dp[1],
-              dfn_ddelta * n[2] + dfn_dsn * dsn_dp[2])
+    dfn_dk = delta ** 1.5 * damped
+    # ds_n/dp = (dn/dp)^T v = (P v - kappa (tau . v) tau) / rho
+    dsn_dp = ((v[0] - s_n * n[0] - s_tau * tau[0]) / rho, (v[1] - s_n * n[1] - s_tau * tau[1]) / rho,
+              (v[2] - s_n * n[2] - s_tau * tau[2]) / rho)
+    dfn_dp = (dfn_ddelta * n[0] + dfn_dsn * dsn_dp[0] + dfn_dk * dk[0],
+              dfn_ddelta * n[1] + dfn_dsn * dsn_dp[1] + dfn_dk * dk[1],
+              dfn_ddelta * n[2] + dfn_dsn * dsn_dp[2] + dfn_dk * dk[2])
     # sliding velocity v_t = P v + R_b Omega x n, and friction -F_n G(v_t), G(w) = mu(|w|) w/|w|
     vt = (v[0] - s_n * n[0] + rb * (w[1] * n[2] - w[2] * n[1]),
           v[1] - s_n * n[1] + rb * (w[2] * n[0] - w[0] * n[2]),
           v[2] - s_n * n[2] + rb * (w[0] * n[1] - w[1] * n[0]))
-    speed = math.sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2])
-    if speed > 0.0:
-        u = (vt[0] / speed, vt[1] / speed, vt[2] / speed)
-        mu = friction_coefficient(speed, model, level)
-        across = mu / speed
-        along = friction_slope(speed, model, level)
-    else:   # the limit: an isotropic slope mu'(0) of the parabolic rise
-        u = (0.0, 0.0, 0.0)
-        mu = 0.0
-        across = friction_slope(0.0, model, level)
-        along = across
+    u0, u1, u2, mu, across, along = _friction_derivatives(vt, model, level)
+    u = (u0, u1, u2)
     for i in range(3):
         g_i = mu * u[i]
         for j in range(3):
-            p_ij = _delta(i, j) - n[i] * n[j]
-            d_normal_dp = -(n[i] * dfn_dp[j] + fn * p_ij / r)
+            p_ij = _delta(i, j) - n[i] * n[j] - kappa * tau[i] * tau[j]     # rho dn_i/dp_j
+            d_normal_dp = -(n[i] * dfn_dp[j] + fn * p_ij / rho)
             d_normal_dv = -n[i] * dfn_dsn * n[j]
             # dG/dw (i, m) times dv_t/dp (m, j) and dv_t/dv (m, j) = P (m, j)
             slide_p = 0.0
@@ -260,10 +331,11 @@ def _add_contact_jacobian(y, omega, level, carried, model, jac, divisor):
             for m in range(3):
                 dg = across * (_delta(i, m) - u[i] * u[m]) + along * u[i] * u[m]
                 p_mj = _delta(m, j) - n[m] * n[j]
+                turn_mj = p_mj - kappa * tau[m] * tau[j]
                 rotation = 0.0
                 for q in range(3):
-                    rotation += _cross_matrix(w, m, q) * (_delta(q, j) - n[q] * n[j])
-                dvt_dp = -(n[m] * dsn_dp[j] + s_n * p_mj / r) + rb * rotation / r
+                    rotation += _cross_matrix(w, m, q) * (_delta(q, j) - n[q] * n[j] - kappa * tau[q] * tau[j])
+                dvt_dp = -(n[m] * dsn_dp[j] + s_n * turn_mj / rho) + rb * rotation / rho
                 slide_p += dg * dvt_dp
                 slide_v += dg * p_mj
             d_friction_dp = -(g_i * dfn_dp[j] + fn * slide_p)

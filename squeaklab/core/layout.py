@@ -24,7 +24,28 @@ EFFECTIVE_RADIUS_M = 14      # R* = R_b R_c / (R_c - R_b) for the Hertz patch
 EFFECTIVE_MODULUS_PA = 15    # E* with 1/E* = sigma_b + sigma_c
 SUPPORT_DAMPING_N_S_M = 16   # viscous support on the head center's velocity (our extension)
 CONTACT_DAMPING_S_M = 17     # Hunt-Crossley's alpha: F_n = K delta^1.5 (1 + 1.5 alpha delta-dot), a material constant
-N_MODEL = 18
+# the liner's rim (core.contact): a spherical cap of half-angle theta_e about the pole a, ending in a
+# convex edge (a torus of tube radius r_e whose centre circle lies R_c + r_e from the cup centre)
+CUP_POLE = 18                # 3: unit vector a from the cup centre to its pole
+CAP_EDGE_COS = 21            # cos theta_e (theta_e = half the coverage angle)
+CAP_EDGE_SIN = 22            # sin theta_e
+CAP_EDGE_ANGLE = 23          # theta_e, rad
+CUP_RADIUS_M = 24            # R_c = R_b + c
+RIM_RADIUS_M = 25            # r_e, the edge's radius
+RIM_CIRCLE_M = 26            # R_c + r_e: the edge's centre circle from the cup centre
+SEAT_GUARD_COS = 27          # cos(theta_e - guard): nearer the pole, and not deeper than
+SEAT_GUARD_DEPTH_M = 28      #   this, the seat's patch cannot reach the edge (the fast path)
+RIM_ANGLE_STEP = 29          # the rim tables' knot spacing in beta, rad (knots at 0, step, ..., theta_e)
+# the rig's medial-lateral spring (ISO 14242-4 microseparation; off when RIG_ON is 0)
+RIG_ON = 30
+RIG_DIRECTION = 31           # 3: the lateral unit vector the spring pushes the head along
+RIG_STIFFNESS_N_M = 34
+RIG_PRELOAD_N = 35           # the spring's force when the head sits at the mismatch
+RIG_MISMATCH_M = 36
+N_RIM_KNOTS = 65
+RIM_STIFFNESS_TABLE = 37     # N_RIM_KNOTS values K_rim(beta), N/m^1.5, then their slopes dK/dbeta
+RIM_PATCH_TABLE = RIM_STIFFNESS_TABLE + 2 * N_RIM_KNOTS   # the same for a b / F^(2/3), m^2/N^(2/3)
+N_MODEL = RIM_PATCH_TABLE + 2 * N_RIM_KNOTS
 
 CONTACT_HERTZ = 0
 CONTACT_LANKARANI_NIKRAVESH = 1
@@ -183,7 +204,11 @@ EV_PENETRATION_RATE = 20     # d delta / dt = v . n, m/s
 EV_STEM_ACCELERATION = 21    # 3, m/s^2 (zero with a rigid stem)
 EV_HEAD_FORCE = 24           # 3, N: contact, friction and support damping on the head (a structure's input)
 EV_FRICTION_LEVEL = 27       # the lubricated law's mu(t) (forcing channel FORCING_FRICTION; 0 for the other laws)
-N_EV = 28
+EV_CONTACT_STIFFNESS = 28    # K of F_n = K delta^1.5 here: the seat's, the rim's, or their blend (core.contact)
+EV_EDGE_SHARE = 29           # the share of F_n the rim's edge carries (0 on the seat)
+EV_RIM_ANGLE = 30            # beta: where on the edge's tube the contact sits, rad (0: where it meets the seat)
+EV_RIG_FORCE = 31            # 3, N: the rig's medial-lateral spring on the head (ISO 14242-4; 0 otherwise)
+N_EV = 34
 
 # --- output sample row ---------------------------------------------------------------------
 OUT_POSITION = 0
@@ -195,4 +220,5 @@ OUT_CONTACT_PRESSURE = OUT_CONTACT_RADIUS + 1
 OUT_IMPACT_VELOCITY = OUT_CONTACT_PRESSURE + 1
 OUT_STEM_POSITION = OUT_IMPACT_VELOCITY + 1   # 3 (zero with a rigid stem)
 OUT_STEM_VELOCITY = OUT_STEM_POSITION + 3     # 3
-N_OUT = OUT_STEM_VELOCITY + 3
+OUT_EDGE_PRESSURE = OUT_STEM_VELOCITY + 3     # Hertz peak pressure of the edge's elliptical patch, Pa
+N_OUT = OUT_EDGE_PRESSURE + 1

@@ -13,7 +13,7 @@ from . import layout as L
 from . import structure
 from .jit import allocating_kernel, body_operation, for_body, inline_kernel, kernel
 from .forcing import eval_forcing_and_level, eval_forcing_rate
-from .contact import head_distance
+from .contact import geometry, rim_table
 from .statemap import position_entry, velocity_entry
 
 
@@ -101,13 +101,13 @@ def damping_coefficient(elastic_N, impact_velocity_m_s, model):
 
 
 @inline_kernel
-def normal_force(penetration_m, penetration_rate_m_s, impact_velocity_m_s, model):
+def normal_force(stiffness, penetration_m, penetration_rate_m_s, impact_velocity_m_s, model):
     """Normal contact force magnitude F_n >= 0 (eqs. 16-18 and the Hunt-Crossley/Flores
-    variants). ``impact_velocity_m_s`` is delta-dot at the start of this contact (unused by
-    Hertz and Hunt-Crossley)."""
+    variants) with K = ``stiffness`` (the zone's, ``contact.geometry``). ``impact_velocity_m_s`` is
+    delta-dot at the start of this contact (unused by Hertz and Hunt-Crossley)."""
     if penetration_m <= 0.0:
         return 0.0
-    elastic = model[L.STIFFNESS_N_M15] * penetration_m * math.sqrt(penetration_m)
+    elastic = stiffness * penetration_m * math.sqrt(penetration_m)
     if model[L.CONTACT_LAW] == L.CONTACT_HERTZ:
         return elastic
     force = elastic * (1.0 + dissipation(penetration_rate_m_s, impact_velocity_m_s, model))
@@ -185,6 +185,9 @@ def _structure_coupling(y, model, body, ev):
     fn = ev[L.EV_NORMAL_FORCE]
     for i in range(3):
         ev[L.EV_HEAD_FORCE + i] = -fn * ev[L.EV_NORMAL + i] + ev[L.EV_FRICTION + i] - damping * y[L.Y_HEAD_VELOCITY + i]
+    if model[L.RIG_ON] != 0.0:
+        for i in range(3):
+            ev[L.EV_HEAD_FORCE + i] += ev[L.EV_RIG_FORCE + i]
     load = ev[L.EV_LOAD:L.EV_LOAD + 3]
     force = ev[L.EV_HEAD_FORCE:L.EV_HEAD_FORCE + 3]
     for i in range(3):
@@ -285,7 +288,7 @@ def velocity_rate(ev, carried, model, body):
     fn = ev[L.EV_NORMAL_FORCE]
     if fn > 0.0:
         depth = ev[L.EV_PENETRATION]
-        rate += damping_coefficient(model[L.STIFFNESS_N_M15] * depth * math.sqrt(depth), carried, model)
+        rate += damping_coefficient(ev[L.EV_CONTACT_STIFFNESS] * depth * math.sqrt(depth), carried, model)
         vx, vy, vz = ev[L.EV_SLIDING_VELOCITY], ev[L.EV_SLIDING_VELOCITY + 1], ev[L.EV_SLIDING_VELOCITY + 2]
         speed = math.sqrt(vx * vx + vy * vy + vz * vz)
         level = ev[L.EV_FRICTION_LEVEL]
@@ -335,18 +338,12 @@ def evaluate_model(t, y, carried, model, body, table, knots_per_s, ev):
     model: either costs it 25-35 %."""
     # load (3) and omega (3), contiguous in ev; the film's friction level, tabulated with the gait
     level = eval_forcing_and_level(t, table, knots_per_s, ev, L.EV_LOAD, model)
-    p, v = L.Y_HEAD_POSITION, L.Y_HEAD_VELOCITY
-    px, py, pz = y[p], y[p + 1], y[p + 2]
+    v = L.Y_HEAD_VELOCITY
     vx, vy, vz = y[v], y[v + 1], y[v + 2]
-    r = head_distance(y)
-    if r > 0.0:
-        inv_r = 1.0 / r
-        nx, ny, nz = px * inv_r, py * inv_r, pz * inv_r
-    else:  # exactly centered: no contact, any normal will do for the formulas below
-        nx, ny, nz = 0.0, 0.0, 0.0
-    penetration = r - model[L.CLEARANCE_M]
+    # the zone's depth, normal and stiffness (exactly centered: n = 0, no contact)
+    penetration, nx, ny, nz, stiffness, edge_share, beta = geometry(y, model)
     penetration_rate = vx * nx + vy * ny + vz * nz
-    fn = normal_force(penetration, penetration_rate, carried, model)   # carried: the contact's delta-dot(-)
+    fn = normal_force(stiffness, penetration, penetration_rate, carried, model)   # carried: the contact's delta-dot(-)
 
     # eq. 8: sliding velocity of the head's contact point over the cup
     wx, wy, wz = ev[L.EV_OMEGA], ev[L.EV_OMEGA + 1], ev[L.EV_OMEGA + 2]
@@ -383,7 +380,32 @@ def evaluate_model(t, y, carried, model, body, table, knots_per_s, ev):
     ev[L.EV_PENETRATION] = penetration
     ev[L.EV_PENETRATION_RATE] = penetration_rate
     ev[L.EV_FRICTION_LEVEL] = level
+    ev[L.EV_CONTACT_STIFFNESS] = stiffness
+    ev[L.EV_EDGE_SHARE] = edge_share
+    ev[L.EV_RIM_ANGLE] = beta
+    if model[L.RIG_ON] != 0.0:
+        spring, _ = rig_force(y, model)
+        for i in range(3):
+            ev[L.EV_RIG_FORCE + i] = spring * model[L.RIG_DIRECTION + i]
+            ev[L.EV_ACCELERATION + i] += spring * model[L.RIG_DIRECTION + i] * inv_m
+    else:
+        for i in range(3):
+            ev[L.EV_RIG_FORCE + i] = 0.0
     couple_body(y, model, body, ev)
+
+
+@inline_kernel
+def rig_force(y, model):
+    """The rig's medial-lateral spring (ISO 14242-4 microseparation), as (its force on the head
+    along RIG_DIRECTION, N; its derivative along it, N/m): F_pre + k (d - s) for the head's lateral
+    displacement s and the mismatch d, and 0 once the spring is fully extended (it only pushes)."""
+    p = L.Y_HEAD_POSITION
+    d = L.RIG_DIRECTION
+    s = y[p] * model[d] + y[p + 1] * model[d + 1] + y[p + 2] * model[d + 2]
+    force = model[L.RIG_PRELOAD_N] + model[L.RIG_STIFFNESS_N_M] * (model[L.RIG_MISMATCH_M] - s)
+    if force <= 0.0:
+        return 0.0, 0.0
+    return force, -model[L.RIG_STIFFNESS_N_M]
 
 
 @kernel
@@ -410,10 +432,19 @@ def write_sample(t, y, carried, problem, row):
     m[2] = inertia * m[2] - rb * (nx * fy - ny * fx)
 
     fn = ev[L.EV_NORMAL_FORCE]
+    share = ev[L.EV_EDGE_SHARE]
+    row[L.OUT_EDGE_PRESSURE] = 0.0
     if fn > 0.0:
-        a = (0.75 * fn * model[L.EFFECTIVE_RADIUS_M] / model[L.EFFECTIVE_MODULUS_PA]) ** (1.0 / 3.0)
+        # the seat's circular patch under its share of F_n; the edge's elliptical one under the rest
+        seat = fn * (1.0 - share) if share > 0.0 else fn
+        a = (0.75 * seat * model[L.EFFECTIVE_RADIUS_M] / model[L.EFFECTIVE_MODULUS_PA]) ** (1.0 / 3.0)
         row[L.OUT_CONTACT_RADIUS] = a
-        row[L.OUT_CONTACT_PRESSURE] = 1.5 * fn / (math.pi * a * a)
+        row[L.OUT_CONTACT_PRESSURE] = 1.5 * seat / (math.pi * a * a) if seat > 0.0 else 0.0
+        if share > 0.0:
+            edge = fn * share
+            semi_axes, _ = rim_table(model, L.RIM_PATCH_TABLE, ev[L.EV_RIM_ANGLE])
+            row[L.OUT_EDGE_PRESSURE] = 1.5 * edge / (math.pi * semi_axes * edge ** (2.0 / 3.0))
+            row[L.OUT_CONTACT_PRESSURE] = max(row[L.OUT_CONTACT_PRESSURE], row[L.OUT_EDGE_PRESSURE])
     else:
         row[L.OUT_CONTACT_RADIUS] = 0.0
         row[L.OUT_CONTACT_PRESSURE] = 0.0

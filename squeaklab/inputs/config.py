@@ -166,7 +166,8 @@ def _section(section: str, selector: str = "", materials: tuple | None = None):
 
 CONTACT_MODELS = tuple(CONTACT_CODES)
 FRICTION_LAWS = tuple(FRICTION_CODES)
-GAIT_PRESETS = ("iso14242-1", "walking")
+GAIT_PRESETS = ("iso14242-1", "iso14242-4", "walking")
+ISO_EDGE = ("iso14242-4",)
 STEM_MODELS = ("rigid", "compliant", "matrices", "beam")
 STEM_SUPPORTS = ("bone", "clamped")
 SOLVER_METHODS = tuple(METHOD_CODES)          # the core's table (core.layout), in the config's words
@@ -185,8 +186,14 @@ class ImplantConfig(ConfigSection):
                                  1e-3, 5.0, "kg")
     cup_inclination_deg: float = number(45.0, "radiographic cup inclination", 0.0, 90.0, "deg")
     cup_anteversion_deg: float = number(0.0, "radiographic cup anteversion", -45.0, 45.0, "deg")
-    cup_coverage_deg: float = number(180.0, "liner coverage angle (180 = full hemisphere)", 90.0, 180.0, "deg",
-                                     open_low=True)
+    cup_coverage_deg: float = number(180.0, "the bearing surface's coverage angle, a spherical cap about the "
+                                     "cup's pole (180 = a full hemisphere; real liners are often 160-170, which no "
+                                     "source in docs/model.md gives for a named product, so 180 stays)", 90.0, 180.0,
+                                     "deg", open_low=True)
+    rim_radius_m: float = number(1e-3, "radius r_e of the convex edge (chamfer or fillet) between the bearing "
+                                 "surface and the rim face, where an edge-loaded head touches (1 mm, the edge of "
+                                 "the half-space check in docs/model.md; no product's value is cited)", 0.05e-3,
+                                 5e-3, "m")
     head_roughness_m: float = number(12.5e-9, "RMS roughness Rq of the head's bearing surface: new ceramic heads "
                                      "Ra 0.01 um (Affatato & Ruggiero 2020), Rq = 1.25 Ra for a Gaussian surface; "
                                      "explanted, stripe-worn heads Ra 0.22 um", 0.1e-9, 10e-6, "m", used_by=LUBRICATED,
@@ -321,6 +328,20 @@ class GaitConfig(ConfigSection):
                                "sequence) or rates (Askari et al. 2014: the angle rates as components)",
                                ("cardan", "rates"))
     gravity_m_s2: float = number(9.81, "gravity along -z of the pelvis frame", 0.0, 100.0, "m/s2")
+    swing_load_N: float = number(70.0, "iso14242-4: the load through the swing phase, in place of iso14242-1's "
+                                 "300 N (the Leeds microseparation studies ran 50-450 N)", 20.0, 3000.0, "N",
+                                 used_by=ISO_EDGE, selector="gait.preset")
+    mismatch_m: float = number(0.5e-3, "iso14242-4: the medial-lateral offset d of the cup's centre from the head's "
+                               "that the rig's spring drives the head toward (Leeds: 0-4 mm)", 0.0, 5e-3, "m",
+                               used_by=ISO_EDGE, selector="gait.preset")
+    spring_stiffness_N_m: float = number(1e5, "iso14242-4: stiffness k of the rig's medial-lateral spring (our "
+                                         "choice, 100 N/mm; docs/model.md)", 0.0, 1e8, "N/m", used_by=ISO_EDGE,
+                                         selector="gait.preset")
+    spring_preload_N: float = number(80.0, "iso14242-4: the spring's force F_pre when the head has moved by the "
+                                     "mismatch; it pushes the head laterally with F_pre + k (d - s), s the head's "
+                                     "lateral displacement (our choice: with the defaults the head rests 0.49 mm "
+                                     "out on the rim at the 70 N swing load; docs/model.md)", 0.0, 5000.0, "N",
+                                     used_by=ISO_EDGE, selector="gait.preset")
 
 
 @_section("solver")

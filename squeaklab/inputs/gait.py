@@ -40,7 +40,7 @@ MAX_ANGLE_DEG = 180.0
 FORCING_INTERVALS_PER_CYCLE = 2000   # 0.5 ms knots at 1 s: well below the load's time scales
 
 
-def _iso14242_1(phase: np.ndarray, body_weight_N: float):
+def _iso14242_1(phase: np.ndarray, body_weight_N: float, swing_load_N: float = 300.0):
     """Approximation of the ISO 14242-1 walking cycle (the standard's tables are not public).
 
     Load: 300 N swing, 3 kN peaks at 12.5 % and 50 %, a mid-stance trough we put at 1.5 kN
@@ -49,8 +49,8 @@ def _iso14242_1(phase: np.ndarray, body_weight_N: float):
     is fixed to the cup, which sits at 30 deg there for 45 deg in vivo: in our pelvis
     frame it points up and 15 deg medially, fixed.
     """
-    magnitude = smooth_periodic_curve([(0.0, 300.0), (0.125, 3000.0), (0.31, 1500.0),
-                                 (0.50, 3000.0), (0.62, 300.0), (0.80, 300.0)], phase)
+    magnitude = smooth_periodic_curve([(0.0, swing_load_N), (0.125, 3000.0), (0.31, 1500.0),
+                                       (0.50, 3000.0), (0.62, swing_load_N), (0.80, swing_load_N)], phase)
     tilt = math.radians(15.0)
     direction = np.array([math.sin(tilt), 0.0, math.cos(tilt)])
     angles = np.column_stack([
@@ -61,6 +61,14 @@ def _iso14242_1(phase: np.ndarray, body_weight_N: float):
     return magnitude[:, None] * direction, angles, "cup"
 
 
+def _iso14242_4(phase: np.ndarray, body_weight_N: float, swing_load_N: float = 70.0):
+    """ISO 14242-4 edge loading after the Leeds method: the ISO 14242-1 cycle with its swing-phase
+    load lowered to ``swing_load_N``; the rig's medial-lateral spring (``gait.mismatch_m``,
+    ``spring_stiffness_N_m``, ``spring_preload_N``; core ``model.rig_force``) then moves the head
+    laterally onto the rim in swing, and the stance load relocates it at heel strike."""
+    return _iso14242_1(phase, body_weight_N, swing_load_N)
+
+
 # Mean peak contact force of level walking in femur axes, %BW, OrthoLoad "Hip III"
 # (Bergmann et al. 2016, PLoS ONE 11:e0155612): (67.7, -23.6, -235.8) on the head, with
 # OrthoLoad's +x lateral, +y anterior, +z superior. The load that pushes the head into the
@@ -69,7 +77,7 @@ def _iso14242_1(phase: np.ndarray, body_weight_N: float):
 WALKING_DIRECTION_FEMUR = np.array([67.7, 23.6, 235.8]) / np.linalg.norm([67.7, 23.6, 235.8])
 
 
-def _walking(phase: np.ndarray, body_weight_N: float):
+def _walking(phase: np.ndarray, body_weight_N: float, swing_load_N: float = 0.0):
     """Physiological level walking: resultant peak 238 %BW (Bergmann et al. 2001, J Biomech
     34:859, average of 4 patients) at 16 % of the cycle, a second peak of 220 %BW at 50 %,
     swing about 25 %BW; direction fixed in the femur frame (above). The angle curves are
@@ -86,7 +94,7 @@ def _walking(phase: np.ndarray, body_weight_N: float):
     return magnitude[:, None] * WALKING_DIRECTION_FEMUR, angles, "femur"
 
 
-PRESETS = {"iso14242-1": _iso14242_1, "walking": _walking}
+PRESETS = {"iso14242-1": _iso14242_1, "iso14242-4": _iso14242_4, "walking": _walking}
 
 
 def _rot_x(a):
@@ -223,9 +231,11 @@ class Gait:
 
 
 def preset_gait(name: str, period_s: float = 1.0, body_weight_N: float = 750.0,
-                rotation_model: str = "cardan", knots: int = 1000) -> Gait:
+                rotation_model: str = "cardan", knots: int = 1000, swing_load_N: float | None = None) -> Gait:
+    """A preset cycle (``swing_load_N``: iso14242-4's swing-phase load; None: the preset's own)."""
     phase = np.linspace(0.0, 1.0, knots + 1)
-    load, angles, frame = PRESETS[name](phase, body_weight_N)
+    extra = {} if swing_load_N is None else {"swing_load_N": swing_load_N}
+    load, angles, frame = PRESETS[name](phase, body_weight_N, **extra)
     load[-1], angles[-1] = load[0], angles[0]
     return Gait(name, period_s, phase * period_s, load, angles, frame, rotation_model)
 
@@ -339,7 +349,8 @@ def gait_from_config(gait_cfg: dict) -> Gait:
         return Gait(Path(gait_cfg.file).name, float(time[-1]), time, load, angles,
                     frame, gait_cfg.rotation_model)
     gait = preset_gait(gait_cfg.preset, gait_cfg.period_s, gait_cfg.body_weight_N,
-                       gait_cfg.rotation_model)
+                       gait_cfg.rotation_model,
+                       swing_load_N=gait_cfg.swing_load_N if gait_cfg.preset == "iso14242-4" else None)
     if frame != "auto":
         gait.load_frame = frame
     return gait

@@ -12,6 +12,7 @@ import numpy as np
 from ..base.search import FAILS_AT_HIGH, FOUND, HOLDS_AT_LOW
 from ..core import layout as L
 from .materials import compliance
+from .rim import fill_rig, fill_rim
 
 
 def contact_stiffness(head_radius_m: float, cup_radius_m: float, sigma_head: float,
@@ -122,6 +123,8 @@ def model_vector(cfg, derived: Derived | None = None) -> np.ndarray:
     model[L.EFFECTIVE_MODULUS_PA] = d.effective_modulus_Pa
     model[L.SUPPORT_DAMPING_N_S_M] = cfg.support.damping_N_s_m
     model[L.CONTACT_DAMPING_S_M] = cfg.contact.damping_s_m
+    fill_rim(model, cfg, d)
+    fill_rig(model, cfg)
     return model
 
 

@@ -199,6 +199,16 @@ def _paths_section(a) -> Section:
     ])])
 
 
+def _edge_contact_line(edge, imp) -> str:
+    """Whether the liner's edge itself carried the contact, and what the linear map does not cover."""
+    if edge.edge_contact_s <= 0.0:
+        return (f"Edge contact: none (the contact never left the seat for the {si(imp.rim_radius_m, 'm')} edge).")
+    return (f"Edge contact: {si(edge.edge_contact_s, 's')} per cycle on the {si(imp.rim_radius_m, 'm')} edge, "
+            f"peak edge pressure {si(edge.max_edge_pressure_Pa, 'Pa')}; it squeaks "
+            f"{si(edge.squeak_in_edge_contact_s, 's')} of that. The stability map linearizes seat contact only, "
+            f"not this.")
+
+
 def _loads_section(a) -> Section:
     mo, cs, edge, w, imp = a.moments, a.contact_stress, a.edge_loading, a.wear, a.run.config.implant
     return Section("Moments, stress, edge loading, wear", [Bullets([
@@ -210,6 +220,7 @@ def _loads_section(a) -> Section:
         f"Edge loading: {yes_no(edge.edge_loaded)}; smallest margin from the patch edge to the liner rim "
         f"{number(edge.min_margin_deg)}° (cup {number(imp.cup_inclination_deg)}° inclination, "
         f"{number(imp.cup_anteversion_deg)}° anteversion, {number(imp.cup_coverage_deg)}° coverage).",
+        _edge_contact_line(edge, imp),
         f"Wear index (Archard sliding work ∫F_n|v_t|dt): {si(w.archard_sliding_work_J_per_cycle, 'J')} per cycle; "
         f"ideal joint {si(w.ideal_joint_J_per_cycle, 'J')} (ratio {number(w.ratio_to_ideal)}).",
     ])])

@@ -165,6 +165,37 @@ def _head_size_axes(ax, rows: list[dict]) -> None:
     ax.grid(True, which="major", alpha=0.3)
 
 
+LEWINNEK_DEG = {"implant.cup_inclination_deg": (30.0, 50.0), "implant.cup_anteversion_deg": (5.0, 25.0)}
+
+
+def _cell_coordinate(value: float, values: list[float]) -> float:
+    """Where ``value`` falls on a map axis whose cells are centred at 0.5, 1.5, ... for ``values``
+    (linear between the cells' values, and beyond them by the end cells' spacing)."""
+    centres = np.arange(len(values)) + 0.5
+    if len(values) < 2:
+        return float(centres[0])
+    if value <= values[0]:
+        return float(0.5 + (value - values[0]) / (values[1] - values[0]))
+    if value >= values[-1]:
+        return float(centres[-1] + (value - values[-1]) / (values[-1] - values[-2]))
+    return float(np.interp(value, values, centres))
+
+
+def _lewinnek_zone(ax, kx: str, ky: str, xs: list[float], ys: list[float]) -> bool:
+    """Draw the Lewinnek zone [Lewinnek 1978] when the map's axes are the cup's inclination and
+    anteversion (either way round); whether it was drawn."""
+    if {kx, ky} != set(LEWINNEK_DEG):
+        return False
+    from matplotlib.patches import Rectangle
+
+    (x0, x1), (y0, y1) = LEWINNEK_DEG[kx], LEWINNEK_DEG[ky]
+    left, right = _cell_coordinate(x0, xs), _cell_coordinate(x1, xs)
+    bottom, top = _cell_coordinate(y0, ys), _cell_coordinate(y1, ys)
+    ax.add_patch(Rectangle((left, bottom), right - left, top - bottom, fill=False, ls="--", lw=1.6, ec="0.15",
+                           zorder=4))
+    return True
+
+
 def squeak_map(rows: list[dict], keys: list[str]):
     kx, ky = keys[0], keys[1]
     held = {k: rows[0].get(k) for k in keys[2:]} if rows else {}
@@ -173,8 +204,10 @@ def squeak_map(rows: list[dict], keys: list[str]):
     ys = sorted({as_float(r[ky]) for r in rows})
     state = np.full((len(ys), len(xs)), np.nan)
     f0 = np.full((len(ys), len(xs)), np.nan)
+    edge_s = np.zeros((len(ys), len(xs)))
     for r in rows:
         i, j = ys.index(as_float(r[ky])), xs.index(as_float(r[kx]))
+        edge_s[i, j] = np.nan_to_num(as_float(r.get("edge_contact_s", 0.0)))
         state[i, j] = (-1 if r.get("error")
                        else KIND_STATE.get(r.get("kind"), float(str(r.get("squeaks")) == "True") * 2))
         f0[i, j] = as_float(r.get("f0_dominant_Hz"))
@@ -207,8 +240,11 @@ def squeak_map(rows: list[dict], keys: list[str]):
             pitch = f"{f0[i, j] / 1e3:.2f} kHz" if np.isfinite(f0[i, j]) else ""
             text = ("error" if state[i, j] == -1 else "silent" if state[i, j] == 0
                     else f"rings {pitch}".strip() if state[i, j] == 1 else pitch or "squeaks")
+            if edge_s[i, j] > 0:
+                text += f"\nedge {edge_s[i, j] * 1e3:.0f} ms"
             ax.text(j + 0.5, i + 0.5, text, ha="center", va="center", fontsize=8, zorder=3,
                     bbox={"boxstyle": "round,pad=0.2", "fc": "w", "ec": "none", "alpha": 0.9})
+    lewinnek = _lewinnek_zone(ax, kx, ky, xs, ys)
     (fx, label_x), (fy, label_y) = axis_scale(kx), axis_scale(ky)
     ax.set_xticks(np.arange(len(xs)) + 0.5, [f"{fx * v:.4g}" for v in xs])
     ax.set_yticks(np.arange(len(ys)) + 0.5, [f"{fy * v:.4g}" for v in ys])
@@ -216,7 +252,9 @@ def squeak_map(rows: list[dict], keys: list[str]):
     ax.set_ylabel(label_y)
     title = ("Does it squeak? red: self-excited squeak, amber: ringing (a tone friction does not feed),\n"
              "green: silent, grey: the case failed; dominant f0 written per cell"
-             + (f"; its contours every {step_kHz:g} kHz" if step_kHz else ""))
+             + (f"; its contours every {step_kHz:g} kHz" if step_kHz else "")
+             + ("; edge: time per cycle the liner's edge carries the contact" if edge_s.any() else "")
+             + ("\ndashed: the Lewinnek zone (inclination 40 ± 10°, anteversion 15 ± 10°)" if lewinnek else ""))
     if held:
         title += "\nheld: " + ", ".join(f"{k} = {v}" for k, v in held.items())
     ax.set_title(title, fontsize=9)

@@ -147,10 +147,15 @@ def _integrate(setup: Setup, start: _Start, n_out: int, progress: ProgressCallba
     return _Integration(out, state, counters, onsets, settings, time.perf_counter() - wall_start)
 
 
+def edge_reached(out: np.ndarray) -> bool:
+    """Whether any sample of the run's table had the liner's edge carry part of the contact."""
+    return bool(out.shape[0]) and bool(np.any(out[:, L.OUT_EV + L.EV_EDGE_SHARE] > 0.0))
+
+
 def _arrays(out: np.ndarray, time_s: np.ndarray, setup: Setup) -> dict[str, np.ndarray]:
     """The result arrays along the schema (copies: the sample table is freed on return)."""
     arrays = {}
-    specs = arrays_for(setup.body, setup.config.friction.law)
+    specs = arrays_for(setup.body, setup.config.friction.law, edge_reached(out))
     for spec in specs:
         if spec.column is not None:
             block = out[:, spec.column] if spec.width == 1 else out[:, spec.column:spec.column + spec.width]
@@ -296,6 +301,7 @@ def simulate(config: Mapping | str | Config | Setup | None = None, *, overrides=
     arrays = _arrays(run.out[:n_done], time_s, setup)
     run.out = None        # the sample table is the run's largest allocation: free it now
     result = Result(arrays, _metadata(setup, start, n_out, run, failure))
+    result.metadata["edge_contact"] = "edge_force_share" in arrays      # which arrays a file of it holds
     result.config, result.derived = setup.config, setup.derived
     if failure is not None:
         raise IntegrationError(failure, result)

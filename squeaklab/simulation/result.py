@@ -125,7 +125,7 @@ def _member_headers(zf: zipfile.ZipFile, where: str) -> dict[str, tuple[tuple, n
 
 def _check_arrays(headers: dict, where: str) -> None:
     missing = [spec.name for spec in RESULT_ARRAYS if spec.name not in headers and not spec.body_array
-               and not spec.film_array]
+               and not spec.film_array and not spec.edge_array]
     if missing or "metadata" not in headers:
         raise _fail(where, "not a complete squeaklab result; missing array(s) "
                            + ", ".join(missing + ([] if "metadata" in headers else ["metadata"])))
@@ -226,7 +226,8 @@ def load_result(path: str | Path, budget_MiB: float = 0.0) -> Result:
     except json.JSONDecodeError:
         raise _fail(where, "its metadata is not valid JSON") from None
     metadata, config = _check_metadata(metadata, where)
-    expected = [spec.name for spec in arrays_for(body_class(config.stem.model), config.friction.law)]
+    expected = [spec.name for spec in arrays_for(body_class(config.stem.model), config.friction.law,
+                                                  bool(metadata.get("edge_contact", False)))]
     if sorted(expected) != sorted(arrays):
         missing = sorted(set(expected) - set(arrays)) or sorted(set(arrays) - set(expected))
         raise _fail(where, f"its arrays do not match its stem.model = {config.stem.model!r} and friction.law = "

@@ -23,6 +23,7 @@ class ArraySpec:
     column: int | None       # first column in the core's output row; None: computed in Python
     body_array: bool = False  # present only where the body behind the head adds it (``Body.result_arrays``)
     film_array: bool = False  # present only with friction.law = "lubricated"
+    edge_array: bool = False  # present only when the contact reached the liner's edge (metadata "edge_contact")
 
     @property
     def shape_text(self) -> str:
@@ -66,16 +67,22 @@ RESULT_ARRAYS: tuple[ArraySpec, ...] = (
     ArraySpec("film_ratio", 1, "1", "lubricated law: λ = h_min / √(Rq_head² + Rq_liner²)", None, film_array=True),
     ArraySpec("friction_coefficient", 1, "1", "lubricated law: the friction level μ(λ) the integrator used "
               "(tabulated over the gait)", L.OUT_EV + L.EV_FRICTION_LEVEL, film_array=True),
+    ArraySpec("edge_force_share", 1, "1", "the share of F_n the liner's edge carries (0 on the seat; docs/model.md, "
+              "\"The rim\")", L.OUT_EV + L.EV_EDGE_SHARE, edge_array=True),
+    ArraySpec("edge_pressure_Pa", 1, "Pa", "Hertz peak pressure of the edge's elliptical patch (0 off the edge)",
+              L.OUT_EDGE_PRESSURE, edge_array=True),
 )
 COLUMNS_PER_SAMPLE = sum(spec.width for spec in RESULT_ARRAYS)
 
 
-def arrays_for(body, friction_law: str = "") -> tuple[ArraySpec, ...]:
+def arrays_for(body, friction_law: str = "", edge_contact: bool = False) -> tuple[ArraySpec, ...]:
     """The arrays a result holds with ``body`` behind the head (an ``inputs.bodies`` class or
-    instance: every head array, and the ones the body adds) and ``friction_law`` (the film's with
-    the lubricated law)."""
+    instance: every head array, and the ones the body adds), ``friction_law`` (the film's with
+    the lubricated law) and ``edge_contact`` (the edge's, when the contact reached it: a run that
+    never does keeps exactly the arrays it had before the liner had a rim)."""
     return tuple(spec for spec in RESULT_ARRAYS if (not spec.body_array or spec.name in body.result_arrays)
-                 and (not spec.film_array or friction_law == "lubricated"))
+                 and (not spec.film_array or friction_law == "lubricated")
+                 and (not spec.edge_array or edge_contact))
 
 # metadata keys every result has, with their JSON types
 METADATA_FIELDS: dict[str, tuple[type, ...]] = {

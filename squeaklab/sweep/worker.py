@@ -93,7 +93,7 @@ def run_case(job: dict) -> dict:
         vibration = vibration_of_run(run)
         summary = analyze_run_squeak(run, vibration).summary
         row.update(summary.row().as_dict())
-        row.update(design_metrics(run, vibration).as_dict())
+        row.update(design_metrics(run, vibration, squeak_summary=summary).as_dict())
         row["accepted_steps"] = run.metadata["accepted_steps"]
         row["simulate_wall_s"] = run.metadata["wall_time_s"]
         if job.get("run_path"):
