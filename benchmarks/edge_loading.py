@@ -84,7 +84,8 @@ def separation_table(quick: bool) -> None:
         for mismatch in mismatches_mm:
             cfg = resolve_config(overrides=["gait.preset=iso14242-4", f"gait.mismatch_m={mismatch * 1e-3}"])
             _, separation, _ = rim_rest(cfg, load * direction)
-            cells.append(f"{separation * 1e3:9.3f}" if math.isfinite(separation) else f"{'seated':>9s}")
+            text = "seated" if separation == 0.0 else "over rim" if separation == math.inf else ""
+            cells.append(f"{text:>9s}" if text else f"{separation * 1e3:9.3f}")
         print(f"{load:12.0f} " + " ".join(cells), flush=True)
     run = squeaklab.simulate(overrides=["gait.preset=iso14242-4", "friction.law=none", "gait.gravity_m_s2=0",
                                         "support.damping_N_s_m=300"])

@@ -19,8 +19,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import brentq
-from scipy.special import ellipe, ellipkm1
 
 from ..core import layout as L
 
@@ -41,50 +39,73 @@ def cup_pole(inclination_deg: float, anteversion_deg: float) -> np.ndarray:
     return -opening
 
 
-def hertz_elliptical(curvature_a_1_m: float, curvature_b_1_m: float, modulus_Pa: float) -> tuple[float, float]:
+def complete_elliptic(k2) -> tuple[np.ndarray, np.ndarray]:
+    """K(e) and E(e), the complete elliptic integrals of the first and second kind, for the
+    complementary parameter k^2 = 1 - e^2 (array), by the arithmetic-geometric mean (Abramowitz &
+    Stegun 17.6): exact to rounding even for k ~ 1e-6, and without scipy, whose import would cost a
+    run half a second."""
+    k2 = np.asarray(k2, dtype=float)
+    a, b = np.ones_like(k2), np.sqrt(k2)
+    c2_sum = 0.5 * (1.0 - k2)           # 2^(n-1) c_n^2 for n = 0, c_0^2 = e^2
+    weight = 0.5
+    for _ in range(40):
+        c = 0.5 * (a - b)
+        a, b = 0.5 * (a + b), np.sqrt(a * b)
+        weight *= 2.0
+        c2_sum = c2_sum + weight * c * c
+        if np.all(np.abs(c) <= 1e-17 * a):
+            break
+    big_k = math.pi / (2.0 * a)
+    return big_k, big_k * (1.0 - c2_sum)
+
+
+def hertz_elliptical(curvature_a_1_m, curvature_b_1_m, modulus_Pa: float) -> tuple[np.ndarray, np.ndarray]:
     """Hertz's solution for two bodies whose gap is x^2/(2 R_a) + y^2/(2 R_b) (``curvature_*``: the
-    principal relative curvatures 1/R_a <= 1/R_b, 1/m; ``modulus_Pa``: E*): (K in F = K delta^1.5,
-    N/m^1.5; C in a b = C F^(2/3), m^2/N^(2/3)).
+    principal relative curvatures 1/R_a <= 1/R_b, 1/m, arrays alike; ``modulus_Pa``: E*): (K in
+    F = K delta^1.5, N/m^1.5; C in a b = C F^(2/3), m^2/N^(2/3)).
 
     With A = 1/(2 R_a), B = 1/(2 R_b) and the ellipse's semi-axes a >= b, k = b/a, e^2 = 1 - k^2
     (Johnson 1985, eqs. 4.39-4.41): B/A = (E(e)/k^2 - K(e)) / (K(e) - E(e)),
-    A = 3 F (K - E) / (2 pi E* e^2 a^3) and delta = 3 F K(e) / (2 pi a E*). K(e) is taken as
-    ``ellipkm1(k^2)`` so that the very long patches of a conformal rim (k ~ 1e-3) keep their digits.
-    """
-    a_curv, b_curv = 0.5 * curvature_a_1_m, 0.5 * curvature_b_1_m
-    if not 0.0 < a_curv <= b_curv:
-        raise ValueError(f"relative curvatures must satisfy 0 < 1/R_a <= 1/R_b, got {curvature_a_1_m}, "
-                         f"{curvature_b_1_m}")
+    A = 3 F (K - E) / (2 pi E* e^2 a^3) and delta = 3 F K(e) / (2 pi a E*). k^2 by bisection on
+    its logarithm (B/A falls as k^2 grows), all curvature pairs at once."""
+    a_curv = 0.5 * np.asarray(curvature_a_1_m, dtype=float)
+    b_curv = 0.5 * np.asarray(curvature_b_1_m, dtype=float)
+    if np.any(~(a_curv > 0.0)) or np.any(a_curv > b_curv):
+        raise ValueError("relative curvatures must satisfy 0 < 1/R_a <= 1/R_b")
     ratio = b_curv / a_curv
-    if ratio < 1.0 + 1e-9:        # circular: K = 4/3 E* sqrt(R), a^2 = R delta
-        radius = 1.0 / (2.0 * a_curv)
-        stiffness = 4.0 / 3.0 * modulus_Pa * math.sqrt(radius)
-        return stiffness, (0.75 * radius / modulus_Pa) ** (2.0 / 3.0)
-
-    def excess(log_k2):
-        k2 = math.exp(log_k2)
-        big_k, big_e = float(ellipkm1(k2)), float(ellipe(1.0 - k2))
-        return (big_e / k2 - big_k) / (big_k - big_e) - ratio
-
-    k2 = math.exp(brentq(excess, -80.0, math.log(1.0 - 1e-12), xtol=1e-14, rtol=1e-14))
+    low, high = np.full(ratio.shape, -80.0), np.full(ratio.shape, math.log1p(-1e-12))
+    for _ in range(120):
+        mid = 0.5 * (low + high)
+        k2 = np.exp(mid)
+        big_k, big_e = complete_elliptic(k2)
+        above = (big_e / k2 - big_k) / (big_k - big_e) > ratio
+        low, high = np.where(above, mid, low), np.where(above, high, mid)
+    k2 = np.exp(0.5 * (low + high))
     e2 = 1.0 - k2
-    big_k, big_e = float(ellipkm1(k2)), float(ellipe(e2))
+    big_k, big_e = complete_elliptic(k2)
     a_per_f13 = (3.0 * (big_k - big_e) / (2.0 * math.pi * modulus_Pa * e2 * a_curv)) ** (1.0 / 3.0)
     delta_per_f23 = 3.0 * big_k / (2.0 * math.pi * a_per_f13 * modulus_Pa)
-    return delta_per_f23 ** -1.5, a_per_f13 * a_per_f13 * math.sqrt(k2)
+    stiffness, patch = delta_per_f23 ** -1.5, a_per_f13 * a_per_f13 * np.sqrt(k2)
+    # circular (B/A within 1e-9 of 1): K = 4/3 E* sqrt(R), a b = a^2 = (3 R / (4 E*))^(2/3) F^(2/3)
+    round_ = ratio < 1.0 + 1e-9
+    radius = 1.0 / (2.0 * a_curv)
+    stiffness = np.where(round_, 4.0 / 3.0 * modulus_Pa * np.sqrt(radius), stiffness)
+    patch = np.where(round_, (0.75 * radius / modulus_Pa) ** (2.0 / 3.0), patch)
+    return stiffness, patch
 
 
-def edge_curvatures(beta_rad: float, head_radius_m: float, cup_radius_m: float, rim_radius_m: float,
-                    edge_angle_rad: float) -> tuple[float, float]:
-    """The head-on-edge relative principal curvatures (along the rim, across it), 1/m, at beta."""
+def edge_curvatures(beta_rad, head_radius_m: float, cup_radius_m: float, rim_radius_m: float,
+                    edge_angle_rad: float) -> tuple[np.ndarray, np.ndarray]:
+    """The head-on-edge relative principal curvatures (along the rim, across it), 1/m, at beta
+    (an array or a number)."""
     circle = (cup_radius_m + rim_radius_m) * math.sin(edge_angle_rad)
-    tilt = math.sin(edge_angle_rad - beta_rad)
+    tilt = np.sin(edge_angle_rad - np.asarray(beta_rad, dtype=float))
     along = 1.0 / head_radius_m - tilt / (circle - rim_radius_m * tilt)
-    return along, 1.0 / head_radius_m + 1.0 / rim_radius_m
+    return along, np.full(along.shape, 1.0 / head_radius_m + 1.0 / rim_radius_m)
 
 
-def edge_contact(beta_rad: float, head_radius_m: float, cup_radius_m: float, rim_radius_m: float,
-                 edge_angle_rad: float, modulus_Pa: float) -> tuple[float, float]:
+def edge_contact(beta_rad, head_radius_m: float, cup_radius_m: float, rim_radius_m: float,
+                 edge_angle_rad: float, modulus_Pa: float) -> tuple[np.ndarray, np.ndarray]:
     """(K, C) of the head on the edge at beta (``hertz_elliptical`` of ``edge_curvatures``)."""
     along, across = edge_curvatures(beta_rad, head_radius_m, cup_radius_m, rim_radius_m, edge_angle_rad)
     return hertz_elliptical(along, across, modulus_Pa)
@@ -98,12 +119,12 @@ def rim_tables(head_radius_m: float, cup_radius_m: float, rim_radius_m: float, e
     step = edge_angle_rad / (L.N_RIM_KNOTS - 1)
     knots = step * np.arange(L.N_RIM_KNOTS)
     args = (head_radius_m, cup_radius_m, rim_radius_m, edge_angle_rad, modulus_Pa)
-    values = np.array([edge_contact(b, *args) for b in knots])
+    stiffness, patch = edge_contact(knots, *args)
     h = 1e-3 * step
     lower = np.maximum(knots - h, 0.0)
-    slopes = (np.array([edge_contact(b, *args) for b in knots + h])
-              - np.array([edge_contact(b, *args) for b in lower])) / (knots + h - lower)[:, None]
-    return step, values[:, 0], slopes[:, 0], values[:, 1], slopes[:, 1]
+    (k_up, c_up), (k_down, c_down) = edge_contact(knots + h, *args), edge_contact(lower, *args)
+    span = knots + h - lower
+    return step, stiffness, (k_up - k_down) / span, patch, (c_up - c_down) / span
 
 
 def fill_rim(model: np.ndarray, cfg, derived) -> None:
@@ -152,7 +173,8 @@ def rim_rest(cfg, load_N, derived=None) -> tuple[float, float, np.ndarray]:
     force T = load + F_spring(s) must lie along n; (phi, beta) solve T x n = 0 from the lateral
     meridian, on the branch nearest the seat (the far one, near the load's own direction, is where
     the spring has let go). delta, ~1 um against a separation of ~0.5 mm, is taken from K(beta).
-    NaN where there is no such rest: the load keeps the head in the seat."""
+    Where there is no such rest, beta is NaN and s is 0 (the load keeps the head seated) or inf (the
+    spring pushes it over the rim)."""
     from scipy.optimize import least_squares
 
     from .parameters import derive
@@ -191,12 +213,18 @@ def rim_rest(cfg, load_N, derived=None) -> tuple[float, float, np.ndarray]:
         spring = max(0.0, gait.spring_preload_N + gait.spring_stiffness_N_m * (gait.mismatch_m - s))
         force = float(np.linalg.norm(load + spring * lateral))
         k, _ = edge_contact(x[1], rb, rc, re, edge_angle, d.effective_modulus_Pa)
-        delta = (force / k) ** (2.0 / 3.0)
+        delta = (force / float(k)) ** (2.0 / 3.0)
         x = least_squares(imbalance, x, bounds=([-math.pi, 0.0], [math.pi, edge_angle]), args=(delta,),
                           xtol=1e-15, ftol=1e-15, gtol=1e-15).x
     p, _ = place(x[0], x[1], delta)
     s = float(p @ lateral)
-    if gait.spring_preload_N + gait.spring_stiffness_N_m * (gait.mismatch_m - s) <= 0.0 or \
-            np.linalg.norm(imbalance(x, delta)) > 1e-6:
-        return math.nan, math.nan, np.full(3, math.nan)     # the head stays in the seat
-    return float(x[1]), s, p
+    if gait.spring_preload_N + gait.spring_stiffness_N_m * (gait.mismatch_m - s) > 0.0 and \
+            np.linalg.norm(imbalance(x, delta)) <= 1e-6:
+        return float(x[1]), s, p
+    # no rest on the edge with the spring pushing: the net force at the cap's edge either points
+    # into the cap (the head stays seated) or past it (the spring pushes the head over the rim)
+    edge_point, _ = place(0.0, 0.0, 0.0)
+    spring = max(0.0, gait.spring_preload_N + gait.spring_stiffness_N_m * (gait.mismatch_m - edge_point @ lateral))
+    net = load + spring * lateral
+    seated = net @ pole >= np.linalg.norm(net) * math.cos(edge_angle)
+    return math.nan, 0.0 if seated else math.inf, np.full(3, math.nan)
