@@ -80,3 +80,21 @@ class ReferenceModel:
         return np.array([vx, vy, vz, (lx - fn * nx + k * tx - c * vx) / m,
                          (ly - fn * ny + k * ty - c * vy) / m,
                          (lz - fn * nz + k * tz - c * vz) / m + self.gravity])
+
+
+def central_difference_jacobian(problem, y, carried, t=0.1):
+    """d(y_dot)/dy of the rigid head's 6 states by central differences of the compiled right-hand
+    side (steps 1e-12 m on positions, 1e-8 m/s on velocities): what an analytic Jacobian is checked
+    against."""
+    from squeaklab import core
+
+    numeric = np.empty((6, 6))
+    for j in range(6):
+        h = 1e-12 if j < 3 else 1e-8
+        plus, minus, dp, dm = y.copy(), y.copy(), np.empty(6), np.empty(6)
+        plus[j] += h
+        minus[j] -= h
+        core.derivative(t, plus, carried, problem, dp)
+        core.derivative(t, minus, carried, problem, dm)
+        numeric[:, j] = (dp - dm) / (2 * h)
+    return numeric

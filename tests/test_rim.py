@@ -15,6 +15,8 @@ from squeaklab.inputs.parameters import derive
 from squeaklab.inputs.rim import rim_rest
 from squeaklab.inputs.setup import prepare
 
+from reference_model import central_difference_jacobian
+
 STEADY = Gait.steady((0.0, 0.0, 2000.0), (2.0, 0.0, 0.0))
 # a liner of 160 deg, a steep and anteverted cup, so the edge's meridian is a general one
 EDGE = {"implant": {"cup_coverage_deg": 160.0, "cup_inclination_deg": 55.0, "cup_anteversion_deg": 12.0,
@@ -120,19 +122,6 @@ def test_the_force_has_no_jump_where_the_seat_meets_the_edge():
     assert step_coarse < 2e-3 * coarse.max()
 
 
-def _numeric_jacobian(problem, y, carried):
-    numeric = np.empty((6, 6))
-    for j in range(6):
-        h = 1e-12 if j < 3 else 1e-8
-        plus, minus, dp, dm = y.copy(), y.copy(), np.empty(6), np.empty(6)
-        plus[j] += h
-        minus[j] -= h
-        core.derivative(0.1, plus, carried, problem, dp)
-        core.derivative(0.1, minus, carried, problem, dm)
-        numeric[:, j] = (dp - dm) / (2 * h)
-    return numeric
-
-
 @pytest.mark.parametrize("where", ["edge", "blend", "seat-near-edge"])
 def test_the_jacobian_is_exact_on_the_edge_and_where_the_zones_blend(where):
     cfg = {**EDGE, "contact": {"model": "hunt-crossley"}, "friction": {"law": "stribeck"},
@@ -155,7 +144,7 @@ def test_the_jacobian_is_exact_on_the_edge_and_where_the_zones_blend(where):
         shares.append(_sample(setup, y)[L.OUT_EV + L.EV_EDGE_SHARE])
         analytic = np.empty((6, 6))
         core.state_jacobian(y, load, omega, 0.0, 0.5, model, None, analytic)
-        numeric = _numeric_jacobian(setup.problem, y, 0.5)
+        numeric = central_difference_jacobian(setup.problem, y, 0.5)
         scale = np.abs(analytic).max(axis=0)
         assert np.all(np.abs(analytic - numeric) <= 1e-5 * scale + 1e-12), where
     if where == "edge":

@@ -13,6 +13,7 @@ from squeaklab.inputs.parameters import derive
 from squeaklab.inputs.setup import prepare
 
 from clirun import assert_one_line_error, run_cli
+from reference_model import central_difference_jacobian
 
 LOAD_N, OMEGA = 2000.0, 2.0
 STEADY = Gait.steady((0.0, 0.0, LOAD_N), (OMEGA, 0.0, 0.0))
@@ -63,15 +64,7 @@ def test_analytic_jacobian_equals_central_differences_of_the_compiled_rhs(fricti
         y = y_eq + np.r_[1e-7 * rng.standard_normal(3), 1e-3 * rng.standard_normal(3)]
         analytic = np.empty((6, 6))
         core.state_jacobian(y, load, omega, 0.0, 0.5, model, None, analytic)
-        numeric = np.empty((6, 6))
-        for j in range(6):
-            h = 1e-12 if j < 3 else 1e-8
-            plus, minus, dp, dm = y.copy(), y.copy(), np.empty(6), np.empty(6)
-            plus[j] += h
-            minus[j] -= h
-            core.derivative(0.1, plus, 0.5, problem, dp)
-            core.derivative(0.1, minus, 0.5, problem, dm)
-            numeric[:, j] = (dp - dm) / (2 * h)
+        numeric = central_difference_jacobian(problem, y, 0.5)
         scale = np.abs(analytic).max(axis=0)       # per column: position vs velocity units
         assert np.all(np.abs(analytic - numeric) <= 1e-5 * scale + 1e-12), (friction, contact)
 

@@ -190,6 +190,9 @@ def rim_rest(cfg, load_N, derived=None) -> tuple[float, float, np.ndarray]:
     other = np.cross(pole, side)
     load = np.asarray(load_N, dtype=float)
 
+    def spring(s):       # the rig's push at lateral displacement s (core.model.rig_force)
+        return max(0.0, gait.spring_preload_N + gait.spring_stiffness_N_m * (gait.mismatch_m - s))
+
     def place(phi, beta, delta):
         rho = math.cos(phi) * side + math.sin(phi) * other
         e = math.cos(edge_angle) * pole + math.sin(edge_angle) * rho
@@ -199,9 +202,7 @@ def rim_rest(cfg, load_N, derived=None) -> tuple[float, float, np.ndarray]:
 
     def imbalance(x, delta=0.0):
         p, n = place(x[0], x[1], delta)
-        s = float(p @ lateral)
-        spring = max(0.0, gait.spring_preload_N + gait.spring_stiffness_N_m * (gait.mismatch_m - s))
-        net = load + spring * lateral
+        net = load + spring(float(p @ lateral)) * lateral
         return np.cross(net, n) / max(np.linalg.norm(net), 1e-12)
 
     start = [0.0, 1e-3]
@@ -209,22 +210,18 @@ def rim_rest(cfg, load_N, derived=None) -> tuple[float, float, np.ndarray]:
                       ftol=1e-15, gtol=1e-15).x
     for _ in range(3):      # the indentation the rest force makes, then the rest again
         p, _ = place(x[0], x[1], 0.0)
-        s = float(p @ lateral)
-        spring = max(0.0, gait.spring_preload_N + gait.spring_stiffness_N_m * (gait.mismatch_m - s))
-        force = float(np.linalg.norm(load + spring * lateral))
+        force = float(np.linalg.norm(load + spring(float(p @ lateral)) * lateral))
         k, _ = edge_contact(x[1], rb, rc, re, edge_angle, d.effective_modulus_Pa)
         delta = (force / float(k)) ** (2.0 / 3.0)
         x = least_squares(imbalance, x, bounds=([-math.pi, 0.0], [math.pi, edge_angle]), args=(delta,),
                           xtol=1e-15, ftol=1e-15, gtol=1e-15).x
     p, _ = place(x[0], x[1], delta)
     s = float(p @ lateral)
-    if gait.spring_preload_N + gait.spring_stiffness_N_m * (gait.mismatch_m - s) > 0.0 and \
-            np.linalg.norm(imbalance(x, delta)) <= 1e-6:
+    if spring(s) > 0.0 and np.linalg.norm(imbalance(x, delta)) <= 1e-6:
         return float(x[1]), s, p
     # no rest on the edge with the spring pushing: the net force at the cap's edge either points
     # into the cap (the head stays seated) or past it (the spring pushes the head over the rim)
     edge_point, _ = place(0.0, 0.0, 0.0)
-    spring = max(0.0, gait.spring_preload_N + gait.spring_stiffness_N_m * (gait.mismatch_m - edge_point @ lateral))
-    net = load + spring * lateral
+    net = load + spring(float(edge_point @ lateral)) * lateral
     seated = net @ pole >= np.linalg.norm(net) * math.cos(edge_angle)
     return math.nan, 0.0 if seated else math.inf, np.full(3, math.nan)
