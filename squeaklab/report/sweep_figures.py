@@ -192,7 +192,7 @@ def _lewinnek_zone(ax, kx: str, ky: str, xs: list[float], ys: list[float]) -> bo
     left, right = _cell_coordinate(x0, xs), _cell_coordinate(x1, xs)
     bottom, top = _cell_coordinate(y0, ys), _cell_coordinate(y1, ys)
     ax.add_patch(Rectangle((left, bottom), right - left, top - bottom, fill=False, ls="--", lw=1.6, ec="0.15",
-                           zorder=4))
+                           zorder=2.5))      # under the cells' numbers
     return True
 
 
@@ -253,12 +253,12 @@ def squeak_map(rows: list[dict], keys: list[str]):
     title = ("Does it squeak? red: self-excited squeak, amber: ringing (a tone friction does not feed),\n"
              "green: silent, grey: the case failed; dominant f0 written per cell"
              + (f"; its contours every {step_kHz:g} kHz" if step_kHz else "")
-             + ("; edge: time per cycle the liner's edge carries the contact" if edge_s.any() else "")
+             + ("\nedge: time per cycle the liner's edge carries the contact" if edge_s.any() else "")
              + ("\ndashed: the Lewinnek zone (inclination 40 ± 10°, anteversion 15 ± 10°)" if lewinnek else ""))
     if held:
         title += "\nheld: " + ", ".join(f"{k} = {v}" for k, v in held.items())
     ax.set_title(title, fontsize=9)
-    fig.subplots_adjust(left=0.14, right=0.98, bottom=0.11, top=0.9)
+    fig.subplots_adjust(left=0.14, right=0.98, bottom=0.11, top=0.9 - 0.03 * max(0, title.count("\n") - 1))
     return fig
 
 
