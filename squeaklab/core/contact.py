@@ -32,7 +32,7 @@ import math
 
 from . import layout as L
 from .common import hermite
-from .jit import inline_kernel
+from .jit import inline_kernel, kernel
 
 # an onset found right at the start of a step still advances time by this fraction of it
 MIN_ONSET_FRACTION = 1e-6
@@ -61,8 +61,15 @@ def depth(y, model):
     r = head_distance(y)
     if on_cap(y, r, model):
         return r - model[L.CLEARANCE_M]
-    _, _, _, _, edge_depth, _, _, _ = edge_point(y, r, model)
-    return edge_depth
+    return edge_depth(y, r, model)
+
+
+@kernel
+def edge_depth(y, r, model):
+    """``depth`` past the cap: a call, not inlined, so that the integrator's loops, which ask for
+    the depth at every step, carry the edge's arithmetic only as a branch."""
+    _, _, _, _, delta, _, _, _ = edge_point(y, r, model)
+    return delta
 
 
 @inline_kernel
@@ -179,10 +186,12 @@ def geometry(y, model):
     return delta, nx, ny, nz, stiffness, edge_share, beta
 
 
-@inline_kernel
+@kernel
 def edge_geometry(y, r, along, model):
     """``geometry`` near the edge, with what its derivative needs: (delta, n_x, n_y, n_z, K,
-    edge_share, beta, u, K_edge, dK_edge/dbeta)."""
+    edge_share, beta, u, K_edge, dK_edge/dbeta). A call rather than inlined: the seat's path in
+    the right-hand side stays as short as before the rim (inlined, the default cycle's RKF45
+    integration measured 17 % slower than before the rim; called, 8 %)."""
     p = L.Y_HEAD_POSITION
     k_seat = model[L.STIFFNESS_N_M15]
     if along >= r * model[L.CAP_EDGE_COS]:

@@ -207,6 +207,42 @@ def _cross_matrix(w, k, m):
 
 
 @inline_kernel
+def _turn_entry(n, tau, kappa, k, m):
+    return _delta(k, m) - n[k] * n[m] - kappa * tau[k] * tau[m]
+
+
+@inline_kernel
+def _turn(n, tau, kappa):
+    """rho dn/dp = P - kappa tau tau^T (``_zone``), its nine entries row by row."""
+    return (_turn_entry(n, tau, kappa, 0, 0), _turn_entry(n, tau, kappa, 0, 1), _turn_entry(n, tau, kappa, 0, 2),
+            _turn_entry(n, tau, kappa, 1, 0), _turn_entry(n, tau, kappa, 1, 1), _turn_entry(n, tau, kappa, 1, 2),
+            _turn_entry(n, tau, kappa, 2, 0), _turn_entry(n, tau, kappa, 2, 1), _turn_entry(n, tau, kappa, 2, 2))
+
+
+@inline_kernel
+def _sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, m, j):
+    """dv_t,m/dp_j for v_t = v - s_n n + R_b w x n: -(n_m ds_n/dp_j + s_n dn_m/dp_j) + R_b ([w]x dn/dp)_mj."""
+    rotation = 0.0
+    for q in range(3):
+        rotation += _cross_matrix(w, m, q) * turn[3 * q + j]
+    return -(n[m] * dsn_dp[j] + s_n * turn[3 * m + j] / rho) + rb * rotation / rho
+
+
+@inline_kernel
+def _sliding_by_position(n, dsn_dp, s_n, turn, w, rb, rho):
+    """dv_t/dp, its nine entries row by row (``_sliding_entry``)."""
+    return (_sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, 0, 0),
+            _sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, 0, 1),
+            _sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, 0, 2),
+            _sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, 1, 0),
+            _sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, 1, 1),
+            _sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, 1, 2),
+            _sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, 2, 0),
+            _sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, 2, 1),
+            _sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, 2, 2))
+
+
+@inline_kernel
 def _zone(y, r, model):
     """The contact's geometry with its derivatives: (delta, n (3), K, rho, kappa, tau (3), dK/dp (3)).
 
@@ -319,25 +355,21 @@ def _add_contact_jacobian(y, omega, level, carried, model, jac, divisor):
           v[2] - s_n * n[2] + rb * (w[0] * n[1] - w[1] * n[0]))
     u0, u1, u2, mu, across, along = _friction_derivatives(vt, model, level)
     u = (u0, u1, u2)
+    turn = _turn(n, tau, kappa)                                # rho dn/dp, row-major
+    # dv_t/dp (m, j), the same for every row i of the friction's derivative: computed once
+    dvt_dp = _sliding_by_position(n, dsn_dp, s_n, turn, w, rb, rho)
     for i in range(3):
         g_i = mu * u[i]
         for j in range(3):
-            p_ij = _delta(i, j) - n[i] * n[j] - kappa * tau[i] * tau[j]     # rho dn_i/dp_j
-            d_normal_dp = -(n[i] * dfn_dp[j] + fn * p_ij / rho)
+            d_normal_dp = -(n[i] * dfn_dp[j] + fn * turn[3 * i + j] / rho)
             d_normal_dv = -n[i] * dfn_dsn * n[j]
             # dG/dw (i, m) times dv_t/dp (m, j) and dv_t/dv (m, j) = P (m, j)
             slide_p = 0.0
             slide_v = 0.0
             for m in range(3):
                 dg = across * (_delta(i, m) - u[i] * u[m]) + along * u[i] * u[m]
-                p_mj = _delta(m, j) - n[m] * n[j]
-                turn_mj = p_mj - kappa * tau[m] * tau[j]
-                rotation = 0.0
-                for q in range(3):
-                    rotation += _cross_matrix(w, m, q) * (_delta(q, j) - n[q] * n[j] - kappa * tau[q] * tau[j])
-                dvt_dp = -(n[m] * dsn_dp[j] + s_n * turn_mj / rho) + rb * rotation / rho
-                slide_p += dg * dvt_dp
-                slide_v += dg * p_mj
+                slide_p += dg * dvt_dp[3 * m + j]
+                slide_v += dg * (_delta(m, j) - n[m] * n[j])
             d_friction_dp = -(g_i * dfn_dp[j] + fn * slide_p)
             d_friction_dv = -(g_i * dfn_dsn * n[j] + fn * slide_v)
             jac[vel + i, p + j] += (d_normal_dp + d_friction_dp) / divisor

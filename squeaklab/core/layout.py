@@ -207,7 +207,7 @@ EV_FRICTION_LEVEL = 27       # the lubricated law's mu(t) (forcing channel FORCI
 EV_CONTACT_STIFFNESS = 28    # K of F_n = K delta^1.5 here: the seat's, the rim's, or their blend (core.contact)
 EV_EDGE_SHARE = 29           # the share of F_n the rim's edge carries (0 on the seat)
 EV_RIM_ANGLE = 30            # beta: where on the edge's tube the contact sits, rad (0: where it meets the seat)
-EV_RIG_FORCE = 31            # 3, N: the rig's medial-lateral spring on the head (ISO 14242-4; 0 otherwise)
+EV_RIG_FORCE = 31            # 3, N: the rig spring on the head (ISO 14242-4; written with the rig on only)
 N_EV = 34
 
 # --- output sample row ---------------------------------------------------------------------

@@ -383,14 +383,11 @@ def evaluate_model(t, y, carried, model, body, table, knots_per_s, ev):
     ev[L.EV_CONTACT_STIFFNESS] = stiffness
     ev[L.EV_EDGE_SHARE] = edge_share
     ev[L.EV_RIM_ANGLE] = beta
-    if model[L.RIG_ON] != 0.0:
+    if model[L.RIG_ON] != 0.0:    # EV_RIG_FORCE is only written, and read, with the rig on
         spring, _ = rig_force(y, model)
         for i in range(3):
             ev[L.EV_RIG_FORCE + i] = spring * model[L.RIG_DIRECTION + i]
             ev[L.EV_ACCELERATION + i] += spring * model[L.RIG_DIRECTION + i] * inv_m
-    else:
-        for i in range(3):
-            ev[L.EV_RIG_FORCE + i] = 0.0
     couple_body(y, model, body, ev)
 
 

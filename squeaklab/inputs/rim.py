@@ -16,6 +16,7 @@ both from the tables made here (``rim_tables``).
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -59,6 +60,40 @@ def complete_elliptic(k2) -> tuple[np.ndarray, np.ndarray]:
     return big_k, big_k * (1.0 - c2_sum)
 
 
+def _log_ratio(log_k2):
+    """log(B/A) of the ellipse whose k^2 = exp(log_k2) (Johnson 1985, eq. 4.39)."""
+    k2 = np.exp(log_k2)
+    big_k, big_e = complete_elliptic(k2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.log((big_e / k2 - big_k) / (big_k - big_e))
+
+
+def _log_aspect_squared(log_ratio):
+    """log k^2 of the contact ellipse for log(B/A): secant steps from Hamrock & Brewe's fit
+    k = (1.0339 (B/A)^0.636)^-1, inside a bracket that each step narrows (log(B/A) falls as k^2
+    grows), until a step moves it less than 1e-13 (~8 steps where a bisection takes ~60; this runs for
+    every model a process builds)."""
+    low, high = np.full(log_ratio.shape, -80.0), np.full(log_ratio.shape, math.log1p(-1e-12))
+    guess = np.clip(-2.0 * (math.log(1.0339) + 0.636 * log_ratio), low + 1.0, high - 1e-6)
+    previous, residual_previous = guess + 1e-3, _log_ratio(guess + 1e-3) - log_ratio
+    current = guess
+    done = np.zeros(log_ratio.shape, dtype=bool)
+    for _ in range(60):
+        residual = _log_ratio(current) - log_ratio
+        low = np.where(residual > 0.0, current, low)
+        high = np.where(residual > 0.0, high, current)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = current - residual * (current - previous) / (residual - residual_previous)
+        # outside the bracket (or a flat or broken slope): halve the bracket instead
+        step = np.where(np.isfinite(step) & (step >= low) & (step <= high), step, 0.5 * (low + high))
+        step = np.where(done | (residual == 0.0), current, step)      # a converged root stays
+        done |= np.abs(step - current) <= 1e-13
+        if done.all():
+            return step
+        previous, residual_previous, current = current, residual, step
+    return current
+
+
 def hertz_elliptical(curvature_a_1_m, curvature_b_1_m, modulus_Pa: float) -> tuple[np.ndarray, np.ndarray]:
     """Hertz's solution for two bodies whose gap is x^2/(2 R_a) + y^2/(2 R_b) (``curvature_*``: the
     principal relative curvatures 1/R_a <= 1/R_b, 1/m, arrays alike; ``modulus_Pa``: E*): (K in
@@ -66,28 +101,21 @@ def hertz_elliptical(curvature_a_1_m, curvature_b_1_m, modulus_Pa: float) -> tup
 
     With A = 1/(2 R_a), B = 1/(2 R_b) and the ellipse's semi-axes a >= b, k = b/a, e^2 = 1 - k^2
     (Johnson 1985, eqs. 4.39-4.41): B/A = (E(e)/k^2 - K(e)) / (K(e) - E(e)),
-    A = 3 F (K - E) / (2 pi E* e^2 a^3) and delta = 3 F K(e) / (2 pi a E*). k^2 by bisection on
-    its logarithm (B/A falls as k^2 grows), all curvature pairs at once."""
+    A = 3 F (K - E) / (2 pi E* e^2 a^3) and delta = 3 F K(e) / (2 pi a E*). k^2 by secant steps
+    on its logarithm (``_log_aspect_squared``), all curvature pairs at once."""
     a_curv = 0.5 * np.asarray(curvature_a_1_m, dtype=float)
     b_curv = 0.5 * np.asarray(curvature_b_1_m, dtype=float)
     if np.any(~(a_curv > 0.0)) or np.any(a_curv > b_curv):
         raise ValueError("relative curvatures must satisfy 0 < 1/R_a <= 1/R_b")
     ratio = b_curv / a_curv
-    low, high = np.full(ratio.shape, -80.0), np.full(ratio.shape, math.log1p(-1e-12))
-    for _ in range(120):
-        mid = 0.5 * (low + high)
-        k2 = np.exp(mid)
-        big_k, big_e = complete_elliptic(k2)
-        above = (big_e / k2 - big_k) / (big_k - big_e) > ratio
-        low, high = np.where(above, mid, low), np.where(above, high, mid)
-    k2 = np.exp(0.5 * (low + high))
+    round_ = ratio < 1.0 + 1e-9              # circular: Hertz's own formulas below
+    k2 = np.exp(_log_aspect_squared(np.log(np.where(round_, 2.0, ratio))))
     e2 = 1.0 - k2
     big_k, big_e = complete_elliptic(k2)
     a_per_f13 = (3.0 * (big_k - big_e) / (2.0 * math.pi * modulus_Pa * e2 * a_curv)) ** (1.0 / 3.0)
     delta_per_f23 = 3.0 * big_k / (2.0 * math.pi * a_per_f13 * modulus_Pa)
     stiffness, patch = delta_per_f23 ** -1.5, a_per_f13 * a_per_f13 * np.sqrt(k2)
     # circular (B/A within 1e-9 of 1): K = 4/3 E* sqrt(R), a b = a^2 = (3 R / (4 E*))^(2/3) F^(2/3)
-    round_ = ratio < 1.0 + 1e-9
     radius = 1.0 / (2.0 * a_curv)
     stiffness = np.where(round_, 4.0 / 3.0 * modulus_Pa * np.sqrt(radius), stiffness)
     patch = np.where(round_, (0.75 * radius / modulus_Pa) ** (2.0 / 3.0), patch)
@@ -111,11 +139,13 @@ def edge_contact(beta_rad, head_radius_m: float, cup_radius_m: float, rim_radius
     return hertz_elliptical(along, across, modulus_Pa)
 
 
+@functools.lru_cache(maxsize=32)
 def rim_tables(head_radius_m: float, cup_radius_m: float, rim_radius_m: float, edge_angle_rad: float,
                modulus_Pa: float) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
     """(knot spacing in beta, rad; K and dK/dbeta at the knots; C and dC/dbeta there): the core's
     tables (layout.RIM_*), knots from beta = 0 (the seat) to theta_e (the tube meets the rim face).
-    The slopes are central differences of the exact solution over a thousandth of a knot."""
+    The slopes are central differences of the exact solution over a thousandth of a knot. Kept
+    per geometry (read-only): a friction search or a sweep builds the same rim many times."""
     step = edge_angle_rad / (L.N_RIM_KNOTS - 1)
     knots = step * np.arange(L.N_RIM_KNOTS)
     args = (head_radius_m, cup_radius_m, rim_radius_m, edge_angle_rad, modulus_Pa)
@@ -124,7 +154,10 @@ def rim_tables(head_radius_m: float, cup_radius_m: float, rim_radius_m: float, e
     lower = np.maximum(knots - h, 0.0)
     (k_up, c_up), (k_down, c_down) = edge_contact(knots + h, *args), edge_contact(lower, *args)
     span = knots + h - lower
-    return step, stiffness, (k_up - k_down) / span, patch, (c_up - c_down) / span
+    tables = (stiffness, (k_up - k_down) / span, patch, (c_up - c_down) / span)
+    for table in tables:
+        table.setflags(write=False)
+    return (step, *tables)
 
 
 def fill_rim(model: np.ndarray, cfg, derived) -> None:
