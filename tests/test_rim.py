@@ -180,3 +180,18 @@ def test_a_run_that_never_reaches_the_rim_does_not_depend_on_it():
             for extra in ([], ["implant.rim_radius_m=0.004", "implant.cup_coverage_deg=165"])]
     assert runs[0].digest() == runs[1].digest()
     assert "edge_force_share" not in runs[0].arrays and not runs[0].metadata["edge_contact"]
+
+
+@pytest.mark.parametrize("inclination_deg, anteversion_deg, coverage_deg", [(45, 15, 180), (60, -5, 164)])
+def test_the_figures_cap_edge_is_the_circle_where_the_seat_ends(inclination_deg, anteversion_deg, coverage_deg):
+    """The contact-path figure's rim: every point on the cup's sphere, coverage/2 from the pole, and
+    the circle closed (its points spread over the whole turn)."""
+    from squeaklab.analysis.paths import cap_edge_circle
+    from squeaklab.inputs.rim import cup_pole
+
+    pole = cup_pole(inclination_deg, anteversion_deg)
+    ring = cap_edge_circle(pole, coverage_deg, 0.016)
+    assert np.allclose(np.linalg.norm(ring, axis=1), 0.016, rtol=1e-12)
+    assert np.allclose(np.degrees(np.arccos(ring @ pole / 0.016)), coverage_deg / 2, atol=1e-6)
+    centre = ring[:-1].mean(axis=0)       # equally spaced over the turn: the centre is on the axis
+    assert np.allclose(centre, 0.016 * math.cos(math.radians(coverage_deg / 2)) * pole, atol=1e-12)

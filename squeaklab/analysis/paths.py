@@ -16,6 +16,19 @@ def contact_point_on_cup(contact_normal, cup_radius_m: float) -> np.ndarray:
     return cup_radius_m * unit(contact_normal)
 
 
+def cap_edge_circle(pole, coverage_deg: float, cup_radius_m: float, points: int = 721) -> np.ndarray:
+    """The bearing cap's edge on the cup's sphere, cup frame (``points``, 3), m: the circle
+    ``coverage_deg``/2 from the pole (unit, into the dome), where the seat ends and the rim begins."""
+    pole = unit(np.asarray(pole, dtype=float))
+    helper = np.eye(3)[int(np.argmin(np.abs(pole)))]
+    e1 = unit(np.cross(pole, helper))
+    e2 = np.cross(pole, e1)
+    half = np.radians(0.5 * coverage_deg)
+    phi = np.linspace(0.0, 2.0 * np.pi, points)
+    ring = np.cos(phi)[:, None] * e1 + np.sin(phi)[:, None] * e2
+    return cup_radius_m * (np.cos(half) * pole + np.sin(half) * ring)
+
+
 def contact_point_on_head(contact_normal, rotation, head_radius_m: float) -> np.ndarray:
     """Contact point in head (femur) coordinates (N, 3), m: R_b R(t)^T n, with ``rotation``
     the femur's orientation (N, 3, 3), ``gait.femur_rotation`` of the gait angles."""

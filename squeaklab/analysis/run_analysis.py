@@ -16,6 +16,7 @@ from ..base.errors import SqueaklabError, name
 from ..base.intervals import intervals_where, overlap_s
 from ..inputs.gait import femur_rotation
 from ..inputs.bodies import stem_label
+from ..inputs.rim import cup_pole
 from . import loads, paths
 from .bands import GAIT_HIGHPASS_HZ, squeak_f0_band
 from .harmonics import Harmonics, harmonic_analysis
@@ -177,6 +178,8 @@ class PathSeries:
     track: np.ndarray
     on_head: np.ndarray
     lengths: dict
+    on_edge: np.ndarray           # bool per sample: the liner's edge carries part of the contact
+    cap_edge: np.ndarray          # the cap's edge on the cup's sphere (points, 3), m
 
 
 @dataclass
@@ -363,7 +366,11 @@ def _paths(run, vib: Vibration, settled: SettledSeries) -> tuple[PathLengths, Pa
         sliding_track_length_m=float(lengths["sliding_track_m"][-1]),
         sliding_distance_settled_m=float(lengths["sliding_distance_m"][-1]),
         angle_from_ideal_deg={"mean": float(np.nanmean(offset)), "max": float(np.nanmax(offset))})
-    return numbers, PathSeries(contact, ideal, gait_scale, track, on_head, lengths)
+    imp = run.config.implant
+    cap_edge = paths.cap_edge_circle(cup_pole(imp.cup_inclination_deg, imp.cup_anteversion_deg),
+                                     imp.cup_coverage_deg, rc)
+    return numbers, PathSeries(contact, ideal, gait_scale, track, on_head, lengths, edge_share(run)[s:] > 0.0,
+                               cap_edge)
 
 
 def _loads(run, vib: Vibration, settled: SettledSeries, metrics: DesignMetrics):

@@ -26,6 +26,7 @@ MAX_PATH_POINTS = 12_000
 PATH_COLOR_STEPS = 300
 SETTLING = {"color": "0.82", "lw": 0, "zorder": 0}
 PHASE_COLORS = {"stance": "tab:red", "swing": "tab:blue", "whole": "tab:purple"}
+EDGE = {"color": "#1b7f79", "lw": 0, "zorder": 3}
 STICK_COLORS = {"stick": "tab:red", "stick-slip": "tab:orange", "slip": "tab:green"}
 
 
@@ -82,8 +83,23 @@ def _time_axis(ax, a, label=True):
         ax.set_xlabel("time (s)")
 
 
+EDGE_LABEL = "on the liner's edge"
 
 
+def _edge_strip(ax, intervals_s, label: bool = True, bottom: float = 0.0):
+    """Mark where the liner's edge carries part of the contact: a strip across the time axis at
+    ``bottom`` (axes height), for a panel where nothing is drawn there (above the f0 track's top,
+    a spectrogram's top beside the sounding bands, the rim margin's top while on the edge)."""
+    for i, (a0, a1) in enumerate(intervals_s):
+        ax.axvspan(a0, a1, ymin=bottom, ymax=bottom + 0.035, **EDGE,
+                   label=EDGE_LABEL if label and i == 0 else None)
+
+
+def _edge_shade(ax, intervals_s, label: bool = True):
+    """The same, as a pale band behind the data, for a panel whose curve may pass anywhere."""
+    for i, (a0, a1) in enumerate(intervals_s):
+        ax.axvspan(a0, a1, color=EDGE["color"], alpha=0.12, lw=0, zorder=0,
+                   label=EDGE_LABEL if label and i == 0 else None)
 
 
 def _colorbar(fig, mesh, axes, label: str, width: float = 0.013, gap: float = 0.01):
@@ -194,10 +210,10 @@ def _level_and_load(fig, grid, ax_f0, ax_level, sq, run, has_gait):
     return ax_load
 
 
-def squeak_figure(sq, title: str, run=None):
+def squeak_figure(sq, title: str, run=None, edge_intervals_s=()):
     """f0 of the sounding frames over time, colored by gait phase, its energy-weighted
     distribution per phase, the frame level against the voicing threshold and (for a run)
-    the load that decides stance and swing."""
+    the load that decides stance and swing; where the liner's edge carries the contact, a strip."""
     has_gait = run is not None and sq.stance is not None
     fig = figure(figsize=(11, 7.4 if has_gait else 6))
     rows = [2.3, 1, 1] if has_gait else [2.3, 1]
@@ -207,6 +223,7 @@ def squeak_figure(sq, title: str, run=None):
     ax_level = fig.add_subplot(grid[1, 0], sharex=ax_f0)
     tr, s = sq.track, sq.summary
     lines = _f0_panels(ax_f0, ax_hist, sq)
+    _edge_strip(ax_f0, edge_intervals_s, bottom=0.965)   # the axis reaches 1.15 x the top f0: free
     ax_f0.set_ylabel("f0 (kHz); dashed: dominant")
     verdict_text = {"squeak": f"squeaks ({s.whole.mechanism})" if s.whole.mechanism else "squeaks",
                     "sounding": "a sustained tone",
@@ -234,10 +251,10 @@ def squeak_figure(sq, title: str, run=None):
     return fig
 
 
-def spectrogram_f0(spec, track, verdict, title: str, unit: str):
+def spectrogram_f0(spec, track, verdict, title: str, unit: str, edge_intervals_s=()):
     """Spectrogram with the f0 track and two harmonics marked on it (sparse hollow markers, so
-    the partials stay visible), and the sounding and squeak intervals; the frequency axis
-    reaches a little above 3 f0 (the whole band is in the per-axis spectrograms)."""
+    the partials stay visible), the sounding and squeak intervals and edge contact (top bands);
+    the frequency axis reaches a little above 3 f0 (the whole band is in the per-axis spectrograms)."""
     fig, ax = subplots(figsize=(11, 5))
     mesh = ax.pcolormesh(spec.time_s, spec.frequency_Hz / 1e3, spec.power_dB, shading="auto",
                          cmap="magma", rasterized=True)
@@ -259,6 +276,7 @@ def spectrogram_f0(spec, track, verdict, title: str, unit: str):
         for i, (s0, e0) in enumerate(squeak_runs):
             ax.axvspan(track.time_s[s0], track.time_s[e0 - 1], ymin=0.95, ymax=0.975, color="#c8553d",
                        label="self-excited (a squeak)" if i == 0 else None)
+    _edge_strip(ax, edge_intervals_s, bottom=0.915)      # beneath the two bands above 3.6 f0
     top = spec.frequency_Hz[-1] / 1e3
     if voiced.size:
         top = min(top, max(5.0, np.ceil(1.2 * 3 * np.percentile(track.f0_Hz[voiced], 95) / 1e3)))
@@ -356,6 +374,24 @@ def sliding_track(a):
     return fig
 
 
+def _cap_edge(axes, s, margin_deg: float):
+    """Draw where the bearing cap ends (the rim's edge) on the x-y panels: its half on the
+    contact's side of the cup, without widening the panels; when it lies outside them, the legend
+    says how far (the seat patch's smallest margin to it)."""
+    points = [s.gait_scale[:, :2], s.contact[:, :2], s.ideal[:, :2]]
+    low = np.min([p.min(axis=0) for p in points], axis=0) * MM
+    high = np.max([p.max(axis=0) for p in points], axis=0) * MM
+    side = np.sign(np.mean(s.contact[:, 2])) or 1.0
+    ring = np.where((np.sign(s.cap_edge[:, 2]) == side)[:, None], s.cap_edge[:, :2] * MM, np.nan)
+    inside = np.all((ring >= low) & (ring <= high), axis=1).any()
+    label = ("cap's edge (rim begins)" if inside
+             else f"cap's edge: off the panels,\n{si(margin_deg, '°')} beyond the seat's patch")
+    for i, x in enumerate(axes):
+        x.autoscale_view()
+        x.set_autoscale_on(False)
+        x.plot(ring[:, 0], ring[:, 1], color="k", lw=2.2, ls=(0, (6, 2)), label=label if i == 0 else None)
+
+
 def contact_paths(a):
     """Three equal-scale panels (two on the cup, one on the head) on a 2 x 2 grid, so that none is
     squeezed by another's aspect; the legends share the fourth cell, off the data."""
@@ -381,6 +417,18 @@ def contact_paths(a):
             x.plot(*(s.ideal[0, :2] * MM), "r^", ms=8,
                    label="(a, b) ideal joint: one point (the load is fixed in the cup frame)")
         _cup_plane(x)
+    _cap_edge(ax[:2], s, a.edge_loading.min_margin_deg)
+    extra = []
+    if s.on_edge.any():
+        from matplotlib.lines import Line2D
+
+        edge_points = _strided(s.contact[s.on_edge, :2] * MM, 3000)
+        ax[1].plot(edge_points[:, 0], edge_points[:, 1], ".", ms=2, color=EDGE["color"])
+        extra.append(Line2D([], [], marker="o", ls="none", ms=5, color=EDGE["color"],
+                            label="(b) on the liner's edge (the edge carries part of the contact)"))
+    # one scale for (a) and (b), so that the gait-scale path and the vibration compare by eye
+    ax[0].set_xlim(ax[1].get_xlim())
+    ax[0].set_ylim(ax[1].get_ylim())
     ax[0].set_title("(a) On the cup, gait scale")
     ax[1].set_title("(b) On the cup, with the vibration")
     head = s.on_head[:, :2] * MM
@@ -391,7 +439,7 @@ def contact_paths(a):
     ax[2].set_aspect("equal", adjustable="box")
     ax[2].set_title("(c) On the head (turns with the femur)")
     entries = {}
-    for handle in [density, on_head, *(h for x in ax for h in x.get_legend_handles_labels()[0])]:
+    for handle in [density, on_head, *(h for x in ax for h in x.get_legend_handles_labels()[0]), *extra]:
         entries.setdefault(handle.get_label(), handle)        # the ideal joint once for (a) and (b)
     legend_cell.legend(handles=list(entries.values()), loc="center left", frameon=False, fontsize=9)
     angle = a.paths.angle_from_ideal_deg
@@ -503,7 +551,7 @@ def penetration(a):
         f"; while settling δ reached {si(pen.max_during_settling_m, 'm')}" + (" (off scale)" if deeper else "")
         if settles else " (the run starts in settled contact)"))
     if settles:
-        ax[0, 0].legend(loc="lower right")
+        ax[0, 0].legend(loc="center right")
     _time_axis(ax[0, 0], a)
     _band(ax[0, 1], r.time_s, r.normal_force_N, "tab:brown")
     _settling(ax[0, 1], a, label=False)
@@ -514,6 +562,10 @@ def penetration(a):
         f"; while settling it peaked at {si(pen.max_force_during_settling_N, 'N')}" + (" (off scale)" if harder else "")
         if settles else ""))
     _time_axis(ax[0, 1], a)
+    for x in ax[0]:
+        _edge_shade(x, a.edge_loading.edge_intervals_s, label=x is ax[0, 1])
+    if a.edge_loading.edge_intervals_s:
+        ax[0, 1].legend(loc="center right")
     for row, h in enumerate(a.penetration_harmonics, start=1):
         ax[row, 0].plot(h.time_s * 1e3, h.detrended * 1e9, lw=0.8)
         ax[row, 0].set_xlabel("time (ms)")
@@ -573,6 +625,10 @@ def moments_stress(a):
     _band(ax[2], t, a.load_series.margin, "tab:gray", label="patch edge\nto the liner rim")
     ax[2].axhline(0, color="tab:red", ls="--", label="edge loading\nbelow 0")
     ax[2].set_ylabel("margin to the rim (deg)")
+    edge = a.edge_loading.edge_intervals_s
+    for x in ax[:2]:
+        _edge_shade(x, edge, label=False)
+    _edge_strip(ax[2], edge, bottom=0.965)      # on the edge the margin is <= 0: the top is free
     for x in ax:
         _settling(x, a, label=x is ax[0])
         _outside_legend(x)
@@ -719,16 +775,18 @@ def _body(a) -> str:
 
 # drawing times: benchmarks/bench_analyze.py on the default cycle, 2026-12-17
 RUN_FIGURES: tuple[RunFigure, ...] = (
-    RunFigure("squeak", lambda a: squeak_figure(a.squeak, f"{_body(a)} vibration", a.run),
+    RunFigure("squeak", lambda a: squeak_figure(a.squeak, f"{_body(a)} vibration", a.run,
+                                                a.edge_loading.edge_intervals_s),
               "The squeak per gait phase: f0 of the sounding frames (stance red, swing blue) with each phase's "
               "energy-weighted dominant f0 (dashed), its distribution, and the frame level against the voicing "
-              "threshold with the load that decides the phases.", 0.41),
+              "threshold with the load that decides the phases; a teal strip at the top where the liner's edge "
+              "carries part of the contact.", 0.41),
     RunFigure("spectrogram", lambda a: spectrogram_f0(a.spectrogram, a.squeak.track, a.squeak.verdict,
                                                       f"{_body(a)} vibration over the settled contact, all axes",
-                                                      "m/s²"),
+                                                      "m/s²", a.edge_loading.edge_intervals_s),
               "Total spectrogram of the acceleration (of the head, or of the stem body with --body stem; the "
               "three axes' PSDs summed) over the settled contact, with the f0 track, 2 × f0 and 3 × f0, and the "
-              "sounding intervals (green, top).", 0.20),
+              "sounding and self-excited intervals (green and red, top) and edge contact (teal, beneath them).", 0.20),
     RunFigure("spectrogram_axes", spectrogram_axes,
               "Spectrograms of the same acceleration along x, y and z, on one color scale.", 0.45),
     RunFigure("gait_inputs", gait_inputs,
@@ -739,7 +797,8 @@ RUN_FIGURES: tuple[RunFigure, ...] = (
               "the sliding distances (compare Askari et al. 2014, Fig. 5).", 0.57),
     RunFigure("contact_paths", contact_paths,
               "Contact point on the cup, ideal joint against the dynamic model, at gait scale and with the "
-              "vibration, and on the head (compare Askari et al. 2014, Fig. 6).", 0.58),
+              "vibration (teal: on the liner's edge), with the cap's edge where the rim begins, and on the head "
+              "(compare Askari et al. 2014, Fig. 6).", 0.58),
     RunFigure("trajectory", trajectory,
               "Head center trajectory in three planes over the settled contact, with 2 ms zooms (compare Askari "
               "et al. 2014, Fig. 8).", 0.59),
@@ -749,10 +808,12 @@ RUN_FIGURES: tuple[RunFigure, ...] = (
     RunFigure("penetration", penetration,
               "Penetration depth and normal force (the settling before the dashed line, left out and off scale), a "
               "zoom of δ and its spectrum "
-              "with the harmonics of its fundamental (compare Askari et al. 2014, Fig. 10).", 0.35),
+              "with the harmonics of its fundamental (compare Askari et al. 2014, Fig. 10); pale teal: edge "
+              "contact.", 0.35),
     RunFigure("moments_stress", moments_stress,
               "Moments, peak Hertz pressure and margin to the liner rim, each as its range over 5 ms (compare "
-              "Askari et al. 2014, Fig. 11).", 0.30),
+              "Askari et al. 2014, Fig. 11); teal (a pale band, a strip on the margin): the liner's edge "
+              "carries part of the contact.", 0.30),
     RunFigure("lubrication", lubrication,
               "The lubricated law over the gait: the film ratio λ with the regime bands, the film's friction level "
               "μ(λ) with the contact's own friction ratio, the structure's onset (dashed red: friction feeds a "
