@@ -2,7 +2,10 @@
 the head"). Prints a table; asserts nothing. Nothing here is tuned: every parameter is a default
 (cited in docs/model.md) or one of the stems' drawings below.
 
-    python benchmarks/literature_stems.py
+    python benchmarks/literature_stems.py [--set KEY=VALUE ...] [--no-onset]
+
+``--set`` adds a setting to every stem's run (e.g. ``solver.step_control=pi``, to compare step
+controls); ``--no-onset`` leaves out the linear onset, for a comparison of the time domain alone.
 
 Per stem: the linear onset under Coulomb friction (``critical_friction``: the friction.dynamic at
 which the first mode turns self-excited over the gait, its pitch and mechanism), and a full cycle
@@ -12,6 +15,7 @@ Literature (32 mm heads): simulator 2755 Hz and FE 2790 Hz (potted stem), FE wit
 tissue 1759 Hz, patients 1521 Hz [Piriou 2016 / Ouenzerfi 2016]; simulator onsets 0.29 (long
 titanium), 0.32 (long cobalt-chrome), 0.39 (short titanium) [Fan 2013].
 """
+import argparse
 import time
 
 import squeaklab
@@ -32,18 +36,28 @@ def _khz(value) -> str:
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    parser.add_argument("--no-onset", action="store_true")
+    args = parser.parse_args()
     print(f"{'stem':28s} {'Coulomb onset':>13s} {'at kHz':>7s} {'mechanism':>14s}   "
-          f"{'Stribeck squeak':>15s} {'stance kHz':>10s} {'swing kHz':>9s} {'s':>5s}")
+          f"{'Stribeck squeak':>15s} {'stance kHz':>10s} {'swing kHz':>9s} {'dominant kHz':>12s} "
+          f"{'steps':>9s} {'rejected':>8s} {'s':>5s}")
     for label, overrides in STEMS.items():
         base = ["stem.model=beam", *overrides]
         start = time.perf_counter()
-        onset = critical_friction(overrides=base + ["friction.law=coulomb"], search=(0.02, 0.8))
-        run = squeaklab.simulate(overrides=base)
-        row = squeaklab.squeak_summary(run).row().as_dict()
-        print(f"{label:28s} {onset.value if onset.value is not None else float('nan'):13.3f} "
-              f"{_khz(onset.frequency_Hz):>7s} {onset.mechanism or '-':>14s}   {row['kind']:>15s} "
+        onset = (None if args.no_onset
+                 else critical_friction(overrides=base + ["friction.law=coulomb"], search=(0.02, 0.8)))
+        run = squeaklab.simulate(overrides=base + args.set)
+        summary = squeaklab.squeak_summary(run)
+        row = summary.row().as_dict()
+        md = run.metadata
+        onset_value = onset.value if onset is not None and onset.value is not None else float("nan")
+        print(f"{label:28s} {onset_value:13.3f} {_khz(onset.frequency_Hz if onset else None):>7s} "
+              f"{(onset.mechanism if onset else None) or '-':>14s}   {row['kind']:>15s} "
               f"{_khz(row['f0_stance_Hz']):>10s} {_khz(row['f0_swing_Hz']):>9s} "
-              f"{time.perf_counter() - start:5.1f}", flush=True)
+              f"{_khz(summary.whole.f0_dominant_Hz if summary.whole.sounds else None):>12s} "
+              f"{md['accepted_steps']:9,d} {md['rejected_steps']:8,d} {time.perf_counter() - start:5.1f}", flush=True)
 
 
 if __name__ == "__main__":
