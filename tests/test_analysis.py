@@ -146,10 +146,14 @@ def test_default_run_is_voiced_over_the_settled_contact(default_run):
     assert sq.summary.squeaks and 400 <= sq.summary.whole.f0_dominant_Hz <= 7500   # Walter et al.
 
 
-def test_frictionless_run_is_silent_and_draws_no_f0_line(frictionless_run):
+def test_frictionless_run_is_silent_and_voices_only_in_its_first_impacts_ring_down(frictionless_run):
+    """Without friction nothing feeds a vibration: the verdict is silent, and the only frames above
+    the voicing level are the ring-down of the first impact (2 of 99 frames, at 21 and 31 ms, in an
+    RKF45 run at rtol 1e-8 as under the default; none after 40 ms)."""
     sq = analyze_run_squeak(frictionless_run)
-    assert sq.track.voiced.mean() <= 0.01
-    assert not np.any(np.isfinite(sq.track.f0_Hz)) and not sq.summary.squeaks
+    assert sq.summary.whole.kind == "silent" and not sq.summary.squeaks
+    assert np.all(sq.track.time_s[sq.track.voiced] < 0.04) and sq.track.voiced.mean() <= 0.03
+    assert not np.any(np.isfinite(sq.track.f0_Hz[sq.track.time_s >= 0.04]))
 
 
 @pytest.fixture(scope="module")

@@ -47,7 +47,7 @@ def test_rigid_stem_runs_are_fixed_to_the_bit():
     numbers must be deliberate; and the same run with the [stem] keys changed while it stays rigid."""
     run = squeaklab.simulate(overrides=["gait.period_s=0.05", "solver.method=rkf45"])
     assert "stem_position_m" not in run.arrays
-    assert run.digest() == "f3234caf3a843958"
+    assert run.digest() == "51e9a3d17068d71f"        # PI step control (the default since 0.6.0)
     other = squeaklab.simulate(overrides=["gait.period_s=0.05", "solver.method=rkf45", "stem.mass_kg=2",
                                           "stem.axial_frequency_Hz=500"])
     assert other.digest() == run.digest()

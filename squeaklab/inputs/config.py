@@ -357,10 +357,10 @@ class SolverConfig(ConfigSection):
                                    2e6, "Hz")
     max_step_s: float = number(1e-4, "largest step the integrator may take", 1e-9, 1e-2, "s")
     max_steps: int = whole(100_000_000, "accepted-step budget for the whole run", 1, 10**10)
-    step_control: str = text("elementary", "how an accepted step sets the next: elementary (h (0.9/err)^(1/(q+1)), "
-                             "the default) or pi (Gustafsson's PI controller, which also weighs the previous "
-                             "step's error: steadier where a stiff mode bounds an explicit step; docs/model.md)",
-                             tuple(STEP_CONTROL_CODES))
+    step_control: str = text("pi", "how an accepted step sets the next: pi (Gustafsson's PI controller, which also "
+                             "weighs the previous step's error: steady where a stiff mode bounds an explicit step; "
+                             "the default) or elementary (h (0.9/err)^(1/(q+1)), the default up to 0.6.0; "
+                             "docs/model.md)", tuple(STEP_CONTROL_CODES))
     initial_state: str = text("center", "center: head at rest at the cup center (the first contact is a real "
                               "impact); equilibrium: at rest at its static penetration under the initial load",
                               ("center", "equilibrium"))
