@@ -195,51 +195,19 @@ def _delta(i, j):
 
 
 @inline_kernel
-def _cross_matrix(w, k, m):
-    """Entry (k, m) of [w]x, the matrix of w x ."""
-    if k == m:
-        return 0.0
-    if k == 0:
-        return -w[2] if m == 1 else w[1]
-    if k == 1:
-        return w[2] if m == 0 else -w[0]
-    return -w[1] if m == 0 else w[0]
-
-
-@inline_kernel
-def _turn_entry(n, tau, kappa, k, m):
-    return _delta(k, m) - n[k] * n[m] - kappa * tau[k] * tau[m]
-
-
-@inline_kernel
-def _turn(n, tau, kappa):
-    """rho dn/dp = P - kappa tau tau^T (``_zone``), its nine entries row by row."""
-    return (_turn_entry(n, tau, kappa, 0, 0), _turn_entry(n, tau, kappa, 0, 1), _turn_entry(n, tau, kappa, 0, 2),
-            _turn_entry(n, tau, kappa, 1, 0), _turn_entry(n, tau, kappa, 1, 1), _turn_entry(n, tau, kappa, 1, 2),
-            _turn_entry(n, tau, kappa, 2, 0), _turn_entry(n, tau, kappa, 2, 1), _turn_entry(n, tau, kappa, 2, 2))
-
-
-@inline_kernel
-def _sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, m, j):
-    """dv_t,m/dp_j for v_t = v - s_n n + R_b w x n: -(n_m ds_n/dp_j + s_n dn_m/dp_j) + R_b ([w]x dn/dp)_mj."""
-    rotation = 0.0
-    for q in range(3):
-        rotation += _cross_matrix(w, m, q) * turn[3 * q + j]
-    return -(n[m] * dsn_dp[j] + s_n * turn[3 * m + j] / rho) + rb * rotation / rho
-
-
-@inline_kernel
-def _sliding_by_position(n, dsn_dp, s_n, turn, w, rb, rho):
-    """dv_t/dp, its nine entries row by row (``_sliding_entry``)."""
-    return (_sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, 0, 0),
-            _sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, 0, 1),
-            _sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, 0, 2),
-            _sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, 1, 0),
-            _sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, 1, 1),
-            _sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, 1, 2),
-            _sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, 2, 0),
-            _sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, 2, 1),
-            _sliding_entry(n, dsn_dp, s_n, turn, w, rb, rho, 2, 2))
+def _sliding_column(n, tau, kappa, dsn_dp, s_n, w, rb, rho, j):
+    """Column j of rho dn/dp = P - kappa tau tau^T and of dv_t/dp, for v_t = v - s_n n + R_b w x n:
+    (T_0j, T_1j, T_2j, D_0j, D_1j, D_2j) with D_mj = -(n_m ds_n/dp_j + s_n T_mj / rho) + R_b (w x T_:j)_m
+    / rho. Straight-line code, three calls per Jacobian: a loop over (m, q) per entry, inlined nine
+    times, cost the Jacobian's compile ~3 s (the products are summed in the order that loop did, so
+    the results are those to the bit)."""
+    t0 = (_delta(0, j) - n[0] * n[j]) - kappa * tau[0] * tau[j]
+    t1 = (_delta(1, j) - n[1] * n[j]) - kappa * tau[1] * tau[j]
+    t2 = (_delta(2, j) - n[2] * n[j]) - kappa * tau[2] * tau[j]
+    d0 = -(n[0] * dsn_dp[j] + s_n * t0 / rho) + rb * (-w[2] * t1 + w[1] * t2) / rho
+    d1 = -(n[1] * dsn_dp[j] + s_n * t1 / rho) + rb * (w[2] * t0 - w[0] * t2) / rho
+    d2 = -(n[2] * dsn_dp[j] + s_n * t2 / rho) + rb * (-w[1] * t0 + w[0] * t1) / rho
+    return t0, t1, t2, d0, d1, d2
 
 
 @inline_kernel
@@ -355,9 +323,12 @@ def _add_contact_jacobian(y, omega, level, carried, model, jac, divisor):
           v[2] - s_n * n[2] + rb * (w[0] * n[1] - w[1] * n[0]))
     u0, u1, u2, mu, across, along = _friction_derivatives(vt, model, level)
     u = (u0, u1, u2)
-    turn = _turn(n, tau, kappa)                                # rho dn/dp, row-major
-    # dv_t/dp (m, j), the same for every row i of the friction's derivative: computed once
-    dvt_dp = _sliding_by_position(n, dsn_dp, s_n, turn, w, rb, rho)
+    # rho dn/dp and dv_t/dp (m, j), the same for every row i of the friction's derivative: once, row-major
+    t00, t10, t20, d00, d10, d20 = _sliding_column(n, tau, kappa, dsn_dp, s_n, w, rb, rho, 0)
+    t01, t11, t21, d01, d11, d21 = _sliding_column(n, tau, kappa, dsn_dp, s_n, w, rb, rho, 1)
+    t02, t12, t22, d02, d12, d22 = _sliding_column(n, tau, kappa, dsn_dp, s_n, w, rb, rho, 2)
+    turn = (t00, t01, t02, t10, t11, t12, t20, t21, t22)
+    dvt_dp = (d00, d01, d02, d10, d11, d12, d20, d21, d22)
     for i in range(3):
         g_i = mu * u[i]
         for j in range(3):
