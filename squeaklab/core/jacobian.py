@@ -224,6 +224,15 @@ def _zone(y, r, model):
     if along >= r * model[L.SEAT_GUARD_COS] and seat_depth <= model[L.SEAT_GUARD_DEPTH_M]:
         return (seat_depth, y[p] / r, y[p + 1] / r, y[p + 2] / r, model[L.STIFFNESS_N_M15], r, 0.0,
                 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    return _edge_zone(y, r, along, model)
+
+
+@kernel
+def _edge_zone(y, r, along, model):
+    """``_zone`` near the edge: a call, so that the Jacobian's seat path carries it only as a branch
+    (inlined, this arithmetic costs the Jacobian's compile about a second)."""
+    p = L.Y_HEAD_POSITION
+    pole = L.CUP_POLE
     delta, nx, ny, nz, k, _, beta, u, k_edge, k_edge_slope = edge_geometry(y, r, along, model)
     ax, ay, az = model[pole], model[pole + 1], model[pole + 2]
     rx, ry, rz, off = meridian(y, r, model)
