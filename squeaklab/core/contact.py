@@ -163,6 +163,18 @@ def seat_share_slope(u):
 
 
 @inline_kernel
+def seat_guard(y, r, model):
+    """(a . p, |p| - c, whether the seat's patch cannot reach the cap's edge): the test that keeps
+    every contact far from the edge on the seat's own code, to the bit (layout.SEAT_GUARD_*);
+    ``geometry`` and the Jacobian's zone both take it from here."""
+    p = L.Y_HEAD_POSITION
+    pole = L.CUP_POLE
+    along = y[p] * model[pole] + y[p + 1] * model[pole + 1] + y[p + 2] * model[pole + 2]
+    seat_depth = r - model[L.CLEARANCE_M]
+    return along, seat_depth, along >= r * model[L.SEAT_GUARD_COS] and seat_depth <= model[L.SEAT_GUARD_DEPTH_M]
+
+
+@inline_kernel
 def geometry(y, model):
     """The contact of the head at state ``y``: (delta, n_x, n_y, n_z, K, edge_share, beta).
 
@@ -174,43 +186,42 @@ def geometry(y, model):
     contact exactly, with no more work than the seat's."""
     p = L.Y_HEAD_POSITION
     r = head_distance(y)
-    seat_depth = r - model[L.CLEARANCE_M]
-    pole = L.CUP_POLE
-    along = y[p] * model[pole] + y[p + 1] * model[pole + 1] + y[p + 2] * model[pole + 2]
-    if along >= r * model[L.SEAT_GUARD_COS] and seat_depth <= model[L.SEAT_GUARD_DEPTH_M]:
+    along, seat_depth, seated = seat_guard(y, r, model)
+    if seated:
         if r > 0.0:
             inv_r = 1.0 / r
             return seat_depth, y[p] * inv_r, y[p + 1] * inv_r, y[p + 2] * inv_r, model[L.STIFFNESS_N_M15], 0.0, 0.0
         return seat_depth, 0.0, 0.0, 0.0, model[L.STIFFNESS_N_M15], 0.0, 0.0
-    delta, nx, ny, nz, stiffness, edge_share, beta, _, _, _ = edge_geometry(y, r, along, model)
+    delta, nx, ny, nz, stiffness, edge_share, beta, _, _, _, _ = edge_geometry(y, r, along, model)
     return delta, nx, ny, nz, stiffness, edge_share, beta
 
 
 @kernel
 def edge_geometry(y, r, along, model):
     """``geometry`` near the edge, with what its derivative needs: (delta, n_x, n_y, n_z, K,
-    edge_share, beta, u, K_edge, dK_edge/dbeta). A call rather than inlined: the seat's path in
-    the right-hand side stays as short as before the rim (inlined, the default cycle's RKF45
-    integration measured 17 % slower than before the rim; called, 8 %)."""
+    edge_share, beta, u, K_edge, dK_edge/dbeta, |q - p|; the last 0 on the cap). A call rather
+    than inlined: the seat's path in the right-hand side stays as short as before the rim (inlined,
+    the default cycle's RKF45 integration measured 17 % slower than before the rim; called, within
+    3 %)."""
     p = L.Y_HEAD_POSITION
     k_seat = model[L.STIFFNESS_N_M15]
     if along >= r * model[L.CAP_EDGE_COS]:
         inv_r = 1.0 / r
         delta = r - model[L.CLEARANCE_M]
         nx, ny, nz = y[p] * inv_r, y[p + 1] * inv_r, y[p + 2] * inv_r
-        beta = 0.0
+        beta, dist = 0.0, 0.0
     else:
-        nx, ny, nz, _, delta, beta, _, _ = edge_point(y, r, model)
+        nx, ny, nz, dist, delta, beta, _, _ = edge_point(y, r, model)
     k_edge, k_edge_slope = rim_table(model, L.RIM_STIFFNESS_TABLE, beta)
     if delta <= 0.0:
-        return delta, nx, ny, nz, k_seat, 0.0, beta, 1.0, k_edge, k_edge_slope
+        return delta, nx, ny, nz, k_seat, 0.0, beta, 1.0, k_edge, k_edge_slope, dist
     theta = math.acos(min(1.0, max(-1.0, along / r)))
     u = model[L.CUP_RADIUS_M] * (model[L.CAP_EDGE_ANGLE] - theta) / math.sqrt(model[L.EFFECTIVE_RADIUS_M] * delta)
     share = seat_share(u)
     if share == 1.0:
-        return delta, nx, ny, nz, k_seat, 0.0, beta, u, k_edge, k_edge_slope
+        return delta, nx, ny, nz, k_seat, 0.0, beta, u, k_edge, k_edge_slope, dist
     stiffness = k_edge + (k_seat - k_edge) * share
-    return delta, nx, ny, nz, stiffness, (1.0 - share) * k_edge / stiffness, beta, u, k_edge, k_edge_slope
+    return delta, nx, ny, nz, stiffness, (1.0 - share) * k_edge / stiffness, beta, u, k_edge, k_edge_slope, dist
 
 
 @inline_kernel

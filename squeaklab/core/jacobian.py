@@ -19,7 +19,7 @@ import math
 
 from . import layout as L
 from . import structure
-from .contact import edge_geometry, edge_point, head_distance, meridian, seat_share, seat_share_slope
+from .contact import edge_geometry, head_distance, meridian, seat_guard, seat_share, seat_share_slope
 from .jit import body_operation, for_body, inline_kernel, kernel
 from .model import damping_coefficient, dissipation, friction_coefficient, friction_slope, rig_force
 from .statemap import position_entry, velocity_entry
@@ -218,10 +218,8 @@ def _zone(y, r, model):
     seat rho = |p| and kappa = 0; on the edge rho = -|q - p| and kappa tau tau^T the turn of the
     nearest circle point q with p (tau the circle's tangent, kappa = rho_circle / |p_perp|)."""
     p = L.Y_HEAD_POSITION
-    pole = L.CUP_POLE
-    along = y[p] * model[pole] + y[p + 1] * model[pole + 1] + y[p + 2] * model[pole + 2]
-    seat_depth = r - model[L.CLEARANCE_M]
-    if along >= r * model[L.SEAT_GUARD_COS] and seat_depth <= model[L.SEAT_GUARD_DEPTH_M]:
+    along, seat_depth, seated = seat_guard(y, r, model)
+    if seated:
         return (seat_depth, y[p] / r, y[p + 1] / r, y[p + 2] / r, model[L.STIFFNESS_N_M15], r, 0.0,
                 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     return _edge_zone(y, r, along, model)
@@ -233,15 +231,14 @@ def _edge_zone(y, r, along, model):
     (inlined, this arithmetic costs the Jacobian's compile about a second)."""
     p = L.Y_HEAD_POSITION
     pole = L.CUP_POLE
-    delta, nx, ny, nz, k, _, beta, u, k_edge, k_edge_slope = edge_geometry(y, r, along, model)
+    delta, nx, ny, nz, k, _, beta, u, k_edge, k_edge_slope, dist = edge_geometry(y, r, along, model)
     ax, ay, az = model[pole], model[pole + 1], model[pole + 2]
     rx, ry, rz, off = meridian(y, r, model)
     tx, ty, tz = ay * rz - az * ry, az * rx - ax * rz, ax * ry - ay * rx     # tau = a x rho-hat
     if along >= r * model[L.CAP_EDGE_COS]:
         nx, ny, nz = y[p] / r, y[p + 1] / r, y[p + 2] / r
-        rho, kappa, dist = r, 0.0, 0.0
+        rho, kappa = r, 0.0
     else:
-        _, _, _, dist, _, _, _, _ = edge_point(y, r, model)
         rho, kappa = -dist, model[L.RIM_CIRCLE_M] * model[L.CAP_EDGE_SIN] / off
     if delta <= 0.0 or u >= 1.0:
         return delta, nx, ny, nz, k, rho, kappa, tx, ty, tz, 0.0, 0.0, 0.0

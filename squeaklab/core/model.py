@@ -433,7 +433,7 @@ def write_sample(t, y, carried, problem, row):
     row[L.OUT_EDGE_PRESSURE] = 0.0
     if fn > 0.0:
         # the seat's circular patch under its share of F_n; the edge's elliptical one under the rest
-        seat = fn * (1.0 - share) if share > 0.0 else fn
+        seat = fn * (1.0 - share)
         a = (0.75 * seat * model[L.EFFECTIVE_RADIUS_M] / model[L.EFFECTIVE_MODULUS_PA]) ** (1.0 / 3.0)
         row[L.OUT_CONTACT_RADIUS] = a
         row[L.OUT_CONTACT_PRESSURE] = 1.5 * seat / (math.pi * a * a) if seat > 0.0 else 0.0
