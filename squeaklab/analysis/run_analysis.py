@@ -256,14 +256,17 @@ def settled_series(run, vibration: Vibration) -> SettledSeries:
                          cfg.gait.period_s / settled_s if settled_s > 0 else math.nan)
 
 
-def edge_share(run) -> np.ndarray:
-    """The share of F_n the liner's edge carries, per sample (zeros when the run never reached it)."""
-    return run.arrays.get("edge_force_share", np.zeros(run.time_s.shape))
+def on_edge(run, start_index: int = 0) -> np.ndarray:
+    """Per sample from ``start_index`` on, whether the liner's edge carries part of the contact
+    (all False when the run never reached it: it then holds no ``edge_force_share``)."""
+    if "edge_force_share" not in run.arrays:
+        return np.zeros(run.time_s.shape[0] - start_index, dtype=bool)
+    return run.arrays["edge_force_share"][start_index:] > 0.0
 
 
 def edge_intervals(run, start_index: int = 0) -> list[tuple[float, float]]:
     """The intervals, s, in which the edge carries part of the contact, from ``start_index`` on."""
-    return intervals_where(run.time_s[start_index:], edge_share(run)[start_index:] > 0.0)
+    return intervals_where(run.time_s[start_index:], on_edge(run, start_index))
 
 
 def squeak_in_edge_contact_s(run, vibration: Vibration, summary) -> float:
@@ -288,7 +291,7 @@ def design_metrics(run, vibration: Vibration, series: SettledSeries | None = Non
         peak_pressure_Pa=float(run.contact_pressure_Pa[s:].max()),
         max_moment_Nm=float(np.linalg.norm(run.moment_Nm[s:], axis=1).max()),
         min_edge_margin_deg=float(np.nanmin(margin)) if np.any(np.isfinite(margin)) else math.nan,
-        edge_contact_s=float(np.count_nonzero(edge_share(run)[s:] > 0.0)) / run.metadata["sample_rate_Hz"]
+        edge_contact_s=float(np.count_nonzero(on_edge(run, s))) / run.metadata["sample_rate_Hz"]
         * series.per_cycle,
         max_edge_pressure_Pa=float(run.edge_pressure_Pa[s:].max()) if "edge_pressure_Pa" in run.arrays else 0.0,
         squeak_in_edge_contact_s=math.nan if squeak_summary is None else
@@ -369,7 +372,7 @@ def _paths(run, vib: Vibration, settled: SettledSeries) -> tuple[PathLengths, Pa
     imp = run.config.implant
     cap_edge = paths.cap_edge_circle(cup_pole(imp.cup_inclination_deg, imp.cup_anteversion_deg),
                                      imp.cup_coverage_deg, rc)
-    return numbers, PathSeries(contact, ideal, gait_scale, track, on_head, lengths, edge_share(run)[s:] > 0.0,
+    return numbers, PathSeries(contact, ideal, gait_scale, track, on_head, lengths, on_edge(run, s),
                                cap_edge)
 
 
