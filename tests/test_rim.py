@@ -195,3 +195,21 @@ def test_the_figures_cap_edge_is_the_circle_where_the_seat_ends(inclination_deg,
     assert np.allclose(np.degrees(np.arccos(ring @ pole / 0.016)), coverage_deg / 2, atol=1e-6)
     centre = ring[:-1].mean(axis=0)       # equally spaced over the turn: the centre is on the axis
     assert np.allclose(centre, 0.016 * math.cos(math.radians(coverage_deg / 2)) * pole, atol=1e-12)
+
+
+def test_a_tone_that_only_rings_on_the_edge_is_not_counted_as_a_squeak_there():
+    """squeak_in_edge_contact_s counts self-excited frames only: ISO 14242-4 in 25 % serum with the
+    beam stem rests on the edge through swing and its vibration sounds there, but friction feeds
+    no mode, so the run does not squeak and no squeak lies on the edge."""
+    from squeaklab.analysis.run_analysis import edge_intervals, squeak_in_edge_contact_s
+    from squeaklab.analysis.vibration import vibration_of_run
+    from squeaklab.base.intervals import overlap_s
+
+    run = squeaklab.simulate(overrides=["gait.preset=iso14242-4", "gait.cycles=2", "stem.model=beam",
+                                        "friction.law=lubricated", "friction.lubricant=serum-25"])
+    summary = squeaklab.squeak_summary(run)
+    vibration = vibration_of_run(run)
+    edge = edge_intervals(run, vibration.start_index)
+    assert not summary.squeaks and summary.squeak_intervals_s == ()
+    assert overlap_s(summary.intervals_s, edge) > 0.01          # it sounds on the edge ...
+    assert squeak_in_edge_contact_s(run, vibration, summary) == 0.0      # ... without squeaking there

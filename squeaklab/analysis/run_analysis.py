@@ -270,12 +270,12 @@ def edge_intervals(run, start_index: int = 0) -> list[tuple[float, float]]:
 
 
 def squeak_in_edge_contact_s(run, vibration: Vibration, summary) -> float:
-    """How long per cycle the run squeaks (``summary``: its ``SqueakSummary``) while the edge carries
-    part of the contact, over the settled contact."""
+    """How long per cycle the run squeaks (``summary``: its ``SqueakSummary``; self-excited frames,
+    not a tone that only rings) while the edge carries part of the contact, over the settled contact."""
     s = vibration.start_index
     settled = float(run.time_s[-1] - run.time_s[s])
     per_cycle = run.config.gait.period_s / settled if settled > 0 else math.nan
-    return overlap_s(summary.intervals_s, edge_intervals(run, s)) * per_cycle
+    return overlap_s(summary.squeak_intervals_s, edge_intervals(run, s)) * per_cycle
 
 
 def design_metrics(run, vibration: Vibration, series: SettledSeries | None = None,

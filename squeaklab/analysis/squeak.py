@@ -89,6 +89,7 @@ class SqueakSummary:
     unit: str
     stance_threshold_N: float | None
     rule: dict = field(default_factory=dict)
+    squeak_intervals_s: tuple[tuple[float, float], ...] = ()     # self-excited (``intervals_s``: sounding)
 
     def phases(self) -> list[PhaseSqueak]:
         return [p for p in (self.whole, self.stance, self.swing) if p is not None]
@@ -112,6 +113,7 @@ class SqueakSummary:
 
     def as_dict(self) -> dict:
         return {"squeaks": self.squeaks, "unit": self.unit, "intervals_s": [list(i) for i in self.intervals_s],
+                "squeak_intervals_s": [list(i) for i in self.squeak_intervals_s],
                 "stance_threshold_N": self.stance_threshold_N, "rule": self.rule,
                 "phases": {p.phase: asdict(p) for p in self.phases()}}
 
@@ -194,7 +196,7 @@ def summarize(track: F0Track, verdict: Verdict, unit: str, stance: np.ndarray | 
         rule["stance"] = (f"|load| ≥ min + {STANCE_LOAD_FRACTION:g} (max − min) of the run's load "
                           f"({stance_threshold_N:.4g} N)")
     return SqueakSummary(verdict.squeaks, whole, *phases, tuple(verdict.intervals_s), unit,
-                         stance_threshold_N, rule)
+                         stance_threshold_N, rule, tuple(verdict.squeak_intervals_s))
 
 
 def analyze_squeak(signal, fs: float, unit: str, t0: float = 0.0, run=None,

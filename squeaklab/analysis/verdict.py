@@ -41,6 +41,7 @@ class Verdict:
     self_excited: np.ndarray | None = None
     squeak: np.ndarray | None = None
     squeak_s: float = 0.0
+    squeak_intervals_s: list[tuple[float, float]] = field(default_factory=list)   # of the squeak frames
 
 
 def squeak_verdict(track: F0Track, self_excited: np.ndarray | None = None, *,
@@ -49,17 +50,21 @@ def squeak_verdict(track: F0Track, self_excited: np.ndarray | None = None, *,
     are the sounding ones that are ``self_excited`` (every frame when it is None); the
     signal squeaks when they add up to >= ``min_duration_s``."""
     sounding = np.zeros_like(track.voiced)
-    intervals = []
     hop_s = track.hop_s
     for s, e, on in runs(track.voiced):
         if on and e - s >= min_run_frames:
             sounding[s:e] = True
-            # a hop around each frame center, but not before the first frame or after the last
-            intervals.append((max(float(track.time_s[s] - hop_s / 2), float(track.time_s[0])),
-                              min(float(track.time_s[e - 1] + hop_s / 2), float(track.time_s[-1]))))
     excited = np.ones_like(sounding) if self_excited is None else np.asarray(self_excited, dtype=bool)
     squeak = sounding & excited
     sounding_s, squeak_s = float(sounding.sum() * hop_s), float(squeak.sum() * hop_s)
     thresholds = {**track.rule, "min_run_frames": min_run_frames, "min_duration_s": min_duration_s}
-    return Verdict(squeak_s >= min_duration_s, sounding, sounding_s, intervals, thresholds, excited, squeak,
-                   squeak_s)
+    return Verdict(squeak_s >= min_duration_s, sounding, sounding_s, frame_intervals(track, sounding), thresholds,
+                   excited, squeak, squeak_s, frame_intervals(track, squeak))
+
+
+def frame_intervals(track: F0Track, mask) -> list[tuple[float, float]]:
+    """The time intervals, s, of the runs of frames where ``mask`` holds: a hop around each frame
+    centre, but not before the first frame or after the last."""
+    hop_s, times = track.hop_s, track.time_s
+    return [(max(float(times[s] - hop_s / 2), float(times[0])), min(float(times[e - 1] + hop_s / 2), float(times[-1])))
+            for s, e, on in runs(mask) if on]
